@@ -1,0 +1,148 @@
+"""The symbolic model: M, D, K as CasADi SX expressions of one parameter vector."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from functools import cached_property
+from types import MappingProxyType
+
+import casadi as ca
+import numpy as np
+
+
+def state_matrix_sx(M: ca.SX, D: ca.SX, K: ca.SX) -> ca.SX:
+    """First-order state matrix A = [[0, I], [-M^-1 K, -M^-1 D]] for z = [q, q']."""
+    n = M.shape[0]
+    MinvKD = ca.solve(M, ca.horzcat(K, D))
+    top = ca.horzcat(ca.SX.zeros(n, n), ca.SX.eye(n))
+    bottom = -MinvKD
+    return ca.vertcat(top, bottom)
+
+
+def state_matrix(M: np.ndarray, D: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """Numeric state matrix; works on stacks of matrices (..., n, n)."""
+    M = np.asarray(M, dtype=float)
+    n = M.shape[-1]
+    MinvK = np.linalg.solve(M, K)
+    MinvD = np.linalg.solve(M, D)
+    batch = MinvK.shape[:-2]
+    A = np.zeros(batch + (2 * n, 2 * n))
+    A[..., :n, n:] = np.eye(n)
+    A[..., n:, :n] = -MinvK
+    A[..., n:, n:] = -MinvD
+    return A
+
+
+@dataclass(frozen=True)
+class SymbolicModel:
+    """A linear structural model whose matrices are SX expressions of the symbol vector ``p``.
+
+    Parameters
+    ----------
+    name
+        Model family, e.g. ``"friction_2dof"``.
+    dof_names
+        One name per degree of freedom, in matrix order.
+    parameter_names
+        One name (with its SI unit) per entry of ``p``.
+    nominal
+        Nominal value of every parameter.
+    p, M, D, K
+        The symbol vector and the matrices as expressions of it.
+    """
+
+    name: str
+    dof_names: tuple[str, ...]
+    parameter_names: tuple[str, ...]
+    nominal: Mapping[str, float]
+    p: ca.SX = field(repr=False)
+    M: ca.SX = field(repr=False)
+    D: ca.SX = field(repr=False)
+    K: ca.SX = field(repr=False)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "nominal", MappingProxyType(dict(self.nominal)))
+        missing = set(self.parameter_names) - set(self.nominal)
+        if missing:
+            raise ValueError(f"nominal values missing for {sorted(missing)}")
+        if self.p.numel() != len(self.parameter_names):
+            raise ValueError("p and parameter_names differ in length")
+
+    @property
+    def n_dof(self) -> int:
+        return len(self.dof_names)
+
+    def index(self, parameter: str) -> int:
+        """Position of ``parameter`` in ``p``; KeyError with the known names otherwise."""
+        try:
+            return self.parameter_names.index(parameter)
+        except ValueError:
+            raise KeyError(
+                f"model {self.name!r} has no parameter {parameter!r}; "
+                f"known: {', '.join(self.parameter_names)}"
+            ) from None
+
+    def symbol(self, parameter: str) -> ca.SX:
+        return self.p[self.index(parameter)]
+
+    @cached_property
+    def matrices_function(self) -> ca.Function:
+        """``casadi.Function`` p -> (M, D, K)."""
+        return ca.Function("mdk", [self.p], [self.M, self.D, self.K], ["p"], ["M", "D", "K"])
+
+    @cached_property
+    def state_matrix_expr(self) -> ca.SX:
+        return state_matrix_sx(self.M, self.D, self.K)
+
+    @cached_property
+    def state_function(self) -> ca.Function:
+        """``casadi.Function`` p -> A."""
+        return ca.Function("A", [self.p], [self.state_matrix_expr], ["p"], ["A"])
+
+    def parameter_vector(self, values: Mapping[str, float] | None = None) -> np.ndarray:
+        """Nominal parameter vector with ``values`` overriding some entries."""
+        values = dict(values or {})
+        for key in values:
+            self.index(key)
+        return np.array([float(values.get(n, self.nominal[n])) for n in self.parameter_names])
+
+    def parameter_batch(self, columns: Mapping[str, Sequence[float] | np.ndarray]) -> np.ndarray:
+        """(N, n_p) batch: nominal everywhere except the given columns (all of length N)."""
+        lengths = {len(np.atleast_1d(v)) for v in columns.values()} or {1}
+        if len(lengths) != 1:
+            raise ValueError(f"columns differ in length: {sorted(lengths)}")
+        N = lengths.pop()
+        P = np.tile(self.parameter_vector(), (N, 1))
+        for key, vals in columns.items():
+            P[:, self.index(key)] = np.atleast_1d(np.asarray(vals, dtype=float))
+        return P
+
+    def evaluate(self, values: Mapping[str, float] | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Numeric (M, D, K) at the nominal point with ``values`` overriding."""
+        M, D, K = self.matrices_function(self.parameter_vector(values))
+        return np.array(M), np.array(D), np.array(K)
+
+    def state_matrices(self, P: np.ndarray) -> np.ndarray:
+        """State matrices of a batch of parameter vectors, shape (N, 2n, 2n), in one CasADi call."""
+        P = np.atleast_2d(np.asarray(P, dtype=float))
+        N = P.shape[0]
+        m = 2 * self.n_dof
+        out = np.array(self.state_function.map(N)(P.T))
+        return out.reshape(m, N, m).transpose(1, 0, 2)
+
+    def matrices_batch(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, D, K) stacks of shape (N, n, n) for a batch of parameter vectors."""
+        P = np.atleast_2d(np.asarray(P, dtype=float))
+        N, n = P.shape[0], self.n_dof
+        outs = self.matrices_function.map(N)(P.T)
+        return tuple(np.array(o).reshape(n, N, n).transpose(1, 0, 2) for o in outs)
+
+    def substitute(self, values: Mapping[str, ca.SX | float]) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """M, D, K with some parameters replaced by expressions (e.g. design variables)."""
+        args = [values.get(n, self.nominal[n]) for n in self.parameter_names]
+        for key in values:
+            self.index(key)
+        M, D, K = self.matrices_function(ca.vertcat(*args))
+        return M, D, K

@@ -1,0 +1,31 @@
+"""Progress display on stderr (tqdm), silenced by ``--quiet``."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from typing import TypeVar
+
+from tqdm import tqdm
+
+T = TypeVar("T")
+
+
+@dataclass(frozen=True)
+class RunOptions:
+    """How a run behaves, not what it computes: passed down to every long step."""
+
+    quiet: bool = False
+    processes: int = 1
+
+
+def progress(iterable: Iterable[T], desc: str, options: RunOptions, total: int | None = None) -> Iterator[T]:
+    """Iterate with a progress bar on stderr unless ``options.quiet``."""
+    yield from tqdm(iterable, desc=desc, total=total, disable=options.quiet, file=sys.stderr, leave=False)
+
+
+def status(message: str, options: RunOptions) -> None:
+    """One line of progress on stderr unless quiet."""
+    if not options.quiet:
+        print(message, file=sys.stderr, flush=True)

@@ -1,0 +1,1 @@
+"""Strict, immutable problem specifications (pydantic): unknown keys are errors, units in names."""

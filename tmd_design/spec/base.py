@@ -1,0 +1,51 @@
+"""Base class of every specification section."""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated
+
+from pydantic import AfterValidator, BaseModel, ConfigDict
+
+
+class Strict(BaseModel):
+    """Frozen, extra keys forbidden, no silent type coercion from strings to numbers."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=False, validate_default=True)
+
+
+def _finite(x: float) -> float:
+    if not math.isfinite(x):
+        raise ValueError(f"must be a finite number, found {x}")
+    return x
+
+
+def _positive(x: float) -> float:
+    _finite(x)
+    if x <= 0:
+        raise ValueError(f"must be > 0, found {x}")
+    return x
+
+
+def _nonnegative(x: float) -> float:
+    _finite(x)
+    if x < 0:
+        raise ValueError(f"must be >= 0, found {x}")
+    return x
+
+
+Finite = Annotated[float, AfterValidator(_finite)]
+Positive = Annotated[float, AfterValidator(_positive)]
+NonNegative = Annotated[float, AfterValidator(_nonnegative)]
+
+
+def _ordered_range(r: tuple[float, float]) -> tuple[float, float]:
+    lo, hi = r
+    _finite(lo)
+    _finite(hi)
+    if not lo < hi:
+        raise ValueError(f"range must be ordered [low, high] with low < high, found [{lo}, {hi}]")
+    return r
+
+
+Range = Annotated[tuple[float, float], AfterValidator(_ordered_range)]

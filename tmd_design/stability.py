@@ -1,0 +1,123 @@
+"""Complex-eigenvalue stability analysis with LAPACK (numpy), batched.
+
+Conventions, labelled wherever printed:
+* growth rate sigma = Re(lambda) [1/s]; the spectral abscissa is max sigma over all modes;
+* frequency = Im(lambda) / (2 pi) [Hz] (the damped frequency);
+* ``damping_ratio_classical`` = -Re(lambda) / |lambda|;
+* ``damping_ratio_squeal`` = -2 Re(lambda) / |Im(lambda)| (complex eigenvalue analysis
+  convention, about twice the classical value; negative means unstable).
+
+Near mode coalescence A is defective and LAPACK eigenvalues carry errors of order
+sqrt(eps) * |lambda|: :func:`neutral_tolerance` gives the threshold below which a growth rate is
+indistinguishable from zero.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
+
+
+def eigenvalues(A: np.ndarray) -> np.ndarray:
+    """Eigenvalues of one (n, n) or a stack (N, n, n) of state matrices."""
+    return np.linalg.eigvals(np.asarray(A, dtype=float))
+
+
+def spectral_abscissa(A: np.ndarray) -> np.ndarray | float:
+    """max Re(lambda) of one state matrix (float) or of each in a stack (array)."""
+    ev = eigenvalues(A)
+    out = ev.real.max(axis=-1)
+    return float(out) if np.ndim(out) == 0 else out
+
+
+def neutral_tolerance(A: np.ndarray) -> np.ndarray | float:
+    """Growth rates below this are numerically zero: 10 sqrt(eps) times the spectral radius."""
+    ev = eigenvalues(A)
+    out = 10.0 * SQRT_EPS * np.abs(ev).max(axis=-1)
+    return float(out) if np.ndim(out) == 0 else out
+
+
+@dataclass(frozen=True)
+class Modes:
+    """The modes of one state matrix: one entry per conjugate pair (or real eigenvalue).
+
+    Sorted by ascending frequency; real eigenvalues (overdamped or divergent) have frequency 0.
+    """
+
+    eigenvalues: np.ndarray
+    frequency_hz: np.ndarray
+    omega_rad_per_s: np.ndarray
+    growth_rate: np.ndarray
+    damping_ratio_classical: np.ndarray
+    damping_ratio_squeal: np.ndarray
+
+    @property
+    def spectral_abscissa(self) -> float:
+        return float(self.growth_rate.max())
+
+    @property
+    def dominant(self) -> int:
+        """Index of the mode with the largest growth rate."""
+        return int(np.argmax(self.growth_rate))
+
+    def as_rows(self) -> list[dict[str, float]]:
+        return [
+            {
+                "frequency_hz": float(f),
+                "omega_rad_per_s": float(w),
+                "growth_rate": float(g),
+                "damping_ratio_classical": float(zc),
+                "damping_ratio_squeal": float(zs),
+            }
+            for f, w, g, zc, zs in zip(
+                self.frequency_hz,
+                self.omega_rad_per_s,
+                self.growth_rate,
+                self.damping_ratio_classical,
+                self.damping_ratio_squeal,
+            )
+        ]
+
+
+def modes(A: np.ndarray) -> Modes:
+    """Modes of one state matrix: keep Im >= 0 (one of each conjugate pair), sort by frequency."""
+    ev = eigenvalues(A)
+    tol = 10.0 * SQRT_EPS * max(1.0, float(np.abs(ev).max()))
+    keep = ev[ev.imag >= -tol]
+    # A real eigenvalue appears once; a pair once (its upper member). Real ones with tiny negative
+    # imaginary noise were kept above; drop duplicates of pairs whose imag is ~0.
+    keep = np.where(np.abs(keep.imag) <= tol, keep.real + 0j, keep)
+    order = np.lexsort((keep.real, keep.imag))
+    lam = keep[order]
+    omega = np.abs(lam.imag)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        zc = -lam.real / np.abs(lam)
+        zs = np.where(omega > 0, -2.0 * lam.real / omega, np.copysign(np.inf, -lam.real))
+    return Modes(
+        eigenvalues=lam,
+        frequency_hz=omega / (2 * np.pi),
+        omega_rad_per_s=omega,
+        growth_rate=lam.real,
+        damping_ratio_classical=zc,
+        damping_ratio_squeal=zs,
+    )
+
+
+def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
+    """Eigenvalues of a stack with Im >= 0 kept and sorted by imaginary part, shape (N, n).
+
+    Each row holds one eigenvalue per DOF (upper half-plane); for plotting root loci as the seed
+    does (imaginary and real parts against the parameter). Real eigenvalue pairs (overdamped
+    modes) are kept with Im = 0.
+    """
+    ev = eigenvalues(A)
+    ev = np.atleast_2d(ev)
+    n = ev.shape[-1] // 2
+    # Sort by imag descending; the upper n are the Im >= 0 members (real pairs split evenly).
+    order = np.argsort(-ev.imag, axis=-1, kind="stable")
+    top = np.take_along_axis(ev, order[:, :n], axis=-1)
+    order2 = np.argsort(top.imag, axis=-1, kind="stable")
+    return np.take_along_axis(top, order2, axis=-1)
