@@ -16,21 +16,21 @@ class Strict(BaseModel):
 
 def _finite(x: float) -> float:
     if not math.isfinite(x):
-        raise ValueError(f"must be a finite number, found {x}")
+        raise ValueError(f"expected a finite number, found {x}")
     return x
 
 
 def _positive(x: float) -> float:
     _finite(x)
     if x <= 0:
-        raise ValueError(f"must be > 0, found {x}")
+        raise ValueError(f"expected a value > 0, found {x}")
     return x
 
 
 def _nonnegative(x: float) -> float:
     _finite(x)
     if x < 0:
-        raise ValueError(f"must be >= 0, found {x}")
+        raise ValueError(f"expected a value >= 0, found {x}")
     return x
 
 
@@ -44,7 +44,7 @@ def _ordered_range(r: tuple[float, float]) -> tuple[float, float]:
     _finite(lo)
     _finite(hi)
     if not lo < hi:
-        raise ValueError(f"range must be ordered [low, high] with low < high, found [{lo}, {hi}]")
+        raise ValueError(f"expected an ordered range [low, high] with low < high, found [{lo}, {hi}]")
     return r
 
 

@@ -1,0 +1,80 @@
+"""Command line: ``python -m tmd_design PROBLEM.yaml [...]`` and ``python -m tmd_design identify FILE``.
+
+Exit codes: 0 success; 1 a run failed (solver failure, infeasible design, target not met);
+2 bad input (the message names file, line and key).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from pathlib import Path
+
+from .progress import RunOptions
+
+EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
+
+
+def _problem_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="tmd-design",
+        description="Mode-coupling stability analysis and robust TMD design. Runs each YAML problem and "
+        "writes results/NAME/ (report.md, summary.json, figures). Also: 'tmd-design identify FILE'.",
+    )
+    p.add_argument("problems", nargs="+", type=Path, help="YAML problem file(s)")
+    p.add_argument("--out", type=Path, default=Path("results"), help="results root folder (default: results)")
+    p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
+    p.add_argument("--validate", action="store_true", help="check the problem file(s) without running")
+    return p
+
+
+def run_one(path: Path, args: argparse.Namespace) -> int:
+    from .pipeline import run
+    from .report.write import write_report
+    from .spec.loader import ProblemError
+    from .spec.problem import load_problem, physics_warnings
+
+    options = RunOptions(quiet=args.quiet)
+    try:
+        problem, located = load_problem(path)
+        for key_path, msg in physics_warnings(problem):
+            print(f"{located.where(key_path)}: warning: {msg}", file=sys.stderr)
+        if args.validate:
+            if not args.quiet:
+                print(f"{path}: valid", file=sys.stderr)
+            return EXIT_OK
+        result = run(problem, located, options)
+    except ProblemError as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_INPUT
+    folder = write_report(result, args.out)
+    if not args.quiet:
+        print(f"{path}: {result.status}; report in {folder}/report.md", file=sys.stderr)
+    for msg in result.messages:
+        print(f"{path}: {msg}", file=sys.stderr)
+    return EXIT_OK if result.ok else EXIT_FAILED
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = list(sys.argv[1:] if argv is None else argv)
+    warnings.filterwarnings("ignore", category=DeprecationWarning, module="casadi")
+    if argv and argv[0] == "identify":
+        from .identify_cli import main_identify
+
+        return main_identify(argv[1:])
+    args = _problem_parser().parse_args(argv)
+    codes = []
+    for path in args.problems:
+        codes.append(run_one(path, args))
+    if len(codes) > 1:
+        failed = [str(p) for p, c in zip(args.problems, codes) if c != EXIT_OK]
+        print(f"{len(codes) - len(failed)} of {len(codes)} problems succeeded" +
+              (f"; failed: {', '.join(failed)}" if failed else ""), file=sys.stderr)
+    if all(c == EXIT_OK for c in codes):
+        return EXIT_OK
+    return EXIT_INPUT if all(c in (EXIT_OK, EXIT_INPUT) for c in codes) else EXIT_FAILED
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

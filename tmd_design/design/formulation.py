@@ -1,0 +1,394 @@
+"""The smooth epigraph formulation of the min-max spectral abscissa (CasADi SX, IPOPT).
+
+The spectral abscissa is not Lipschitz where modes coalesce, so it never enters the NLP. Instead,
+per scenario s, the monic nondimensional characteristic polynomial
+
+    p_s(l) = det(M l^2 + (D / w) l + K / w^2) / det(M),   l = lambda / w  (w = omega_ref)
+
+is matched coefficient by coefficient to a product of real quadratic factors
+prod_k (l^2 + b_k l + c_k) whose b, c are lifted unknowns. Every root of a factor has real part
+<= t iff the factor shifted by t is (closed) Hurwitz: b_k + 2 t >= 0 and t^2 + b_k t + c_k >= 0.
+Both sides are polynomials of the unknowns, so IPOPT gets exact first and second derivatives.
+
+Scaling (why the numbers are O(1)): t = s_t z with s_t = sigma_scale / w, z the epigraph variable
+in units of ``sigma_scale`` [1/s]; b_k = 2 s_t beta_k, so -sigma_scale beta_k is the mean growth
+rate of factor k's roots, and the first constraint reads beta_k + z >= 0. Design variables are
+mapped to the unit box.
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+
+from ..models import SymbolicModel, tmd_parameter_names, tmd_si
+from .scenarios import DESIGN_VARIABLES, ScenarioSet
+from .space import DesignSpace
+from .verify import Evaluator
+
+OBJECTIVES = ("min_max_growth", "min_mass")
+SUCCESS = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+def char_poly_function(host: SymbolicModel, space: DesignSpace) -> ca.Function:
+    """``casadi.Function`` (x_eff, theta) -> ascending coefficients a_0..a_{2n-1} of the monic
+    nondimensional characteristic polynomial (x_eff: design ratios incl. tolerance factors,
+    theta: host parameter vector)."""
+    xe = ca.SX.sym("x", 3 * space.n_tmd)
+    th = ca.SX.sym("theta", len(host.parameter_names))
+    model = space.model(host)
+    values: dict[str, ca.SX] = {n: th[i] for i, n in enumerate(host.parameter_names)}
+    w = space.omega_ref_rad_per_s
+    for i, t in enumerate(space.tmds):
+        mkd = tmd_si(xe[3 * i], xe[3 * i + 1], xe[3 * i + 2], space.host_mass_kg[i], w)
+        values.update(zip(tmd_parameter_names(t.name), mkd))
+    M, D, K = model.substitute(values)
+    lam = ca.SX.sym("l")
+    desc = ca.poly_coeff(ca.det(lam**2 * M + lam * (D / w) + K / w**2), lam)
+    n2 = 2 * model.n_dof
+    if desc.numel() != n2 + 1:
+        raise ValueError(f"characteristic polynomial has degree {desc.numel() - 1}, expected {n2}")
+    asc = ca.vertcat(*[desc[n2 - j] / desc[0] for j in range(n2)])
+    return ca.Function("charpoly", [xe, th], [asc], ["x_eff", "theta"], ["a"])
+
+
+def _pmul(p: list, q: list) -> list:
+    """Product of two ascending coefficient lists (entries SX or float)."""
+    out = [0] * (len(p) + len(q) - 1)
+    for i, pi in enumerate(p):
+        for j, qj in enumerate(q):
+            out[i + j] = out[i + j] + pi * qj
+    return out
+
+
+def _padd(p: list, q: list) -> list:
+    n = max(len(p), len(q))
+    return [(p[i] if i < len(p) else 0) + (q[i] if i < len(q) else 0) for i in range(n)]
+
+
+def host_minor_polynomials(ev: Evaluator, scen: ScenarioSet) -> dict[frozenset, np.ndarray]:
+    """Ascending coefficients (N, 2 n_keep + 1) of det(P_keep(l)) of the nondimensional host,
+    P(l) = M l^2 + (D / w) l + K / w^2, for every set of deleted TMD host DOFs.
+
+    Evaluated at roots of unity and transformed back (exact up to rounding: the nondimensional
+    polynomials have O(1) coefficients and roots).
+    """
+    host, space = ev.host, ev.space
+    w = space.omega_ref_rad_per_s
+    Mh, Dh, Kh = host.matrices_batch(scen.host_parameters)
+    Dh, Kh = Dh / w, Kh / w**2
+    nh = host.n_dof
+    dofs = sorted(set(ev._host_dof))
+    out: dict[frozenset, np.ndarray] = {}
+    L = 2 * nh + 1
+    lk = np.exp(2j * np.pi * np.arange(L) / L)
+    for r in range(len(dofs) + 1):
+        for J in itertools.combinations(dofs, r):
+            keep = [i for i in range(nh) if i not in J]
+            if not keep:
+                out[frozenset(J)] = np.ones((len(scen), 1))
+                continue
+            ix = np.ix_(keep, keep)
+            P = (
+                lk[None, :, None, None] ** 2 * Mh[:, None][(..., *ix)]
+                + lk[None, :, None, None] * Dh[:, None][(..., *ix)]
+                + Kh[:, None][(..., *ix)]
+            )
+            vals = np.linalg.det(P)
+            coef = np.fft.fft(vals, axis=1).real / L  # c_j = mean_k det(l_k) l_k^-j
+            out[frozenset(J)] = coef[:, : 2 * len(keep) + 1]
+    return out
+
+
+def scenario_char_poly(
+    space: DesignSpace, host_dof: tuple[int, ...], minors: dict[frozenset, list], x_eff: ca.SX, det_m_host
+) -> ca.SX:
+    """Ascending monic coefficients a_0..a_{2n-1} of scenario ``s`` with TMD ratios ``x_eff``.
+
+    With TMD i (mass m_i, connection q_i = k_i + d_i l) on host DOF j_i, eliminating the TMD
+    coordinates gives det P = prod_i (m_i l^2 + q_i) det(P_h + sum_i s_i e_j e_j^T), s_i = m_i l^2
+    q_i / (m_i l^2 + q_i); expanding the determinant multilinearly over the distinct DOFs,
+
+        det P = sum_S Delta_{J(S)}(l) prod_{i in S} m_i l^2 q_i prod_{i not in S} (m_i l^2 + q_i),
+
+    where S runs over TMD subsets on distinct DOFs and Delta_J is the host minor with the DOFs J
+    deleted. Each scenario's NLP graph is then a few dozen nodes instead of a symbolic det.
+    """
+    w = space.omega_ref_rad_per_s
+    mq = []
+    for i in range(space.n_tmd):
+        m, k, d = tmd_si(x_eff[3 * i], x_eff[3 * i + 1], x_eff[3 * i + 2], space.host_mass_kg[i], w)
+        mq.append(([0, 0, m], [k / w**2, d / w]))
+    total: list = [0]
+    n = space.n_tmd
+    for r in range(n + 1):
+        for S in itertools.combinations(range(n), r):
+            J = [host_dof[i] for i in S]
+            if len(set(J)) != len(J):
+                continue  # two rank-one updates on one DOF: their product term vanishes
+            term = list(minors[frozenset(J)])
+            for i in range(n):
+                ml2, q = mq[i]
+                term = _pmul(term, _pmul(ml2, q) if i in S else _padd(ml2, q))
+            total = _padd(total, term)
+    lead = det_m_host
+    for i in range(n):
+        lead = lead * mq[i][0][2]
+    deg = len(total) - 1
+    return ca.vertcat(*[total[j] / lead for j in range(deg)])
+
+
+def _product_coefficients(b: list, c: list) -> list:
+    """Ascending coefficients of prod_k (l^2 + b_k l + c_k) (leading 1 included)."""
+    poly = [1]
+    for bk, ck in zip(b, c):
+        new = [0] * (len(poly) + 2)
+        for j, pj in enumerate(poly):
+            new[j] += ck * pj
+            new[j + 1] += bk * pj
+            new[j + 2] += pj
+        poly = new
+    return poly
+
+
+def pair_factors(lam_hat: np.ndarray, real_tol: float = 1e-9) -> tuple[np.ndarray, np.ndarray]:
+    """(b, c) of real quadratic factors from one set of (nondimensional) eigenvalues.
+
+    Conjugate pairs give (-2 Re, |l|^2); real eigenvalues, sorted, are paired two by two.
+    """
+    lam_hat = np.asarray(lam_hat)
+    scale = max(1.0, float(np.abs(lam_hat).max()))
+    upper = lam_hat[lam_hat.imag > real_tol * scale]
+    real = np.sort(lam_hat[np.abs(lam_hat.imag) <= real_tol * scale].real)
+    b = list(-2.0 * upper.real)
+    c = list(np.abs(upper) ** 2)
+    if real.size % 2:
+        raise ValueError("odd number of real eigenvalues: not a real polynomial")
+    for r1, r2 in zip(real[0::2], real[1::2]):
+        b.append(-(r1 + r2))
+        c.append(r1 * r2)
+    order = np.argsort(c)
+    return np.array(b)[order], np.array(c)[order]
+
+
+@dataclass(frozen=True)
+class FormulationOptions:
+    """Numerical settings of the NLP (none changes the problem being solved, except the tie-break).
+
+    ``regularisation`` is the tie-break weight: in ``min_max_growth`` it adds
+    regularisation * (unit-box mass ratio + unit-box damping ratio) to z (z in units of
+    ``sigma_scale_per_s``), i.e. at most regularisation * sigma_scale [1/s] per variable over the
+    whole box, preferring lighter and less damped TMDs where the worst case is flat. In
+    ``min_mass`` it adds regularisation * z, preferring the more stable of equal-mass designs.
+    """
+
+    sigma_scale_per_s: float = 10.0
+    regularisation: float = 1e-5
+    max_iter: int = 500
+    tol: float = 1e-9
+    acceptable_tol: float = 1e-6
+    feasibility_tol: float = 1e-7
+
+
+@dataclass(frozen=True)
+class NLPSolution:
+    """One IPOPT run: design, epigraph value, status and timing."""
+
+    x: np.ndarray
+    z: float
+    growth_bound_per_s: float
+    status: str
+    success: bool
+    iterations: int
+    time_s: float
+    constraint_violation: float
+    objective: float
+    n_scenarios: int
+    w: np.ndarray = field(repr=False)
+
+    @property
+    def primal_feasible(self) -> bool:
+        """Constraints hold to 1e-6 (read this, not the status, after Restoration_Failed)."""
+        return self.constraint_violation <= 1e-6
+
+
+class EpigraphProblem:
+    """The NLP for up to ``n_slots`` scenarios, both objectives, built once (IPOPT, exact Hessian).
+
+    Scenario data (host minor polynomials, det M, tolerance multipliers) and the objective weights
+    are NLP parameters, so multi-start, the exchange loop (which adds scenarios into spare slots;
+    unused slots repeat scenario 0, a harmless duplicate) and both objectives reuse one solver.
+    The per-scenario constraints are one small SX function (exact derivatives, built once), mapped
+    over the slots. Not frozen: it owns the compiled ``casadi`` solver.
+    """
+
+    def __init__(self, ev: Evaluator, n_slots: int, options: FormulationOptions = FormulationOptions()) -> None:
+        self.ev, self.options, self.n_slots = ev, options, int(n_slots)
+        space = self.space = ev.space
+        self.n_fac = ev.host.n_dof + space.n_tmd
+        nf, nh = self.n_fac, ev.host.n_dof
+        self.s_t = options.sigma_scale_per_s / space.omega_ref_rad_per_s
+        self.free = free = np.flatnonzero(space.free)
+        lo, hi = space.lower, space.upper
+        dofs = sorted(set(ev._host_dof))
+        self.minor_keys = [frozenset(J) for r in range(len(dofs) + 1) for J in itertools.combinations(dofs, r)]
+        self.minor_len = [2 * (nh - len(J)) + 1 for J in self.minor_keys]
+        n_data = sum(self.minor_len) + 1 + 3 * space.n_tmd
+        self.n_data = n_data
+
+        # one scenario, symbolic data
+        u = ca.SX.sym("u", free.size)
+        z = ca.SX.sym("z")
+        fac = ca.SX.sym("fac", 2 * nf)
+        data = ca.SX.sym("data", n_data)
+        x = [ca.SX(float(lo[i])) for i in range(lo.size)]
+        for k, i in enumerate(free):
+            x[i] = lo[i] + (hi[i] - lo[i]) * u[k]
+        xs = ca.vertcat(*x)
+        minors, pos = {}, 0
+        for key, n in zip(self.minor_keys, self.minor_len):
+            minors[key] = [data[pos + j] for j in range(n)]
+            pos += n
+        det_mh = data[pos]
+        tol_f = data[pos + 1 : pos + 1 + 3 * space.n_tmd]
+        a = scenario_char_poly(space, ev._host_dof, minors, xs * tol_f, det_mh)
+        beta = [fac[k] for k in range(nf)]
+        c = [fac[nf + k] for k in range(nf)]
+        prod = _product_coefficients([2.0 * self.s_t * bk for bk in beta], c)
+        s2 = self.s_t**2
+        g1 = ca.vertcat(
+            ca.vertcat(*prod[: 2 * nf]) - a,
+            ca.vertcat(*[bk + z for bk in beta]),
+            ca.vertcat(*[ck + s2 * (z**2 + 2.0 * bk * z) for bk, ck in zip(beta, c)]),
+        )
+        G = ca.Function("scenario", [u, z, fac, data], [g1])
+
+        U = ca.SX.sym("u", free.size)
+        Z = ca.SX.sym("z")
+        F = ca.SX.sym("F", 2 * nf, self.n_slots)
+        P = ca.SX.sym("P", n_data, self.n_slots)
+        wts = ca.SX.sym("weights", 2)
+        gg = G.map(self.n_slots)(U, Z, F, P)
+        g = ca.vec(gg)
+        xu = [ca.SX(float(lo[i])) for i in range(lo.size)]
+        for k, i in enumerate(free):
+            xu[i] = lo[i] + (hi[i] - lo[i]) * U[k]
+        xu = ca.vertcat(*xu)
+        reg = options.regularisation
+        tie = [U[k] for k, i in enumerate(free) if DESIGN_VARIABLES[i % 3] in ("mass_ratio", "damping_ratio")]
+        mass = space.kind_index("mass_ratio").tolist()
+        f_minmax = Z + reg * (ca.sum1(ca.vertcat(*tie)) if tie else 0)
+        f_mass = ca.sum1(xu[mass]) / float(np.sum(hi[mass])) + reg * Z
+        f = wts[0] * f_minmax + wts[1] * f_mass
+        opts = {
+            "print_time": False,
+            "ipopt": {
+                "print_level": 0,
+                "sb": "yes",
+                "max_iter": options.max_iter,
+                "tol": options.tol,
+                "acceptable_tol": options.acceptable_tol,
+                "constr_viol_tol": options.feasibility_tol,
+                "mu_strategy": "adaptive",
+            },
+        }
+        nlp = {"x": ca.vertcat(U, Z, ca.vec(F)), "f": f, "g": g, "p": ca.vertcat(wts, ca.vec(P))}
+        self.solver = ca.nlpsol("tmd_minmax", "ipopt", nlp, opts)
+        n_g1 = g1.numel()
+        n_eq1 = 2 * nf
+        eq = np.zeros(n_g1, dtype=bool)
+        eq[:n_eq1] = True
+        eq = np.tile(eq, self.n_slots)
+        self.lbg = np.zeros(g.numel())
+        self.ubg = np.where(eq, 0.0, np.inf)
+        self.n_w = free.size + 1 + 2 * nf * self.n_slots
+
+    # ----------------------------------------------------------------------------------------
+    def padded(self, scen: ScenarioSet) -> ScenarioSet:
+        """The scenario set filled up to ``n_slots`` with copies of its first scenario."""
+        if len(scen) > self.n_slots:
+            raise ValueError(f"{len(scen)} scenarios exceed the {self.n_slots} slots")
+        idx = np.concatenate([np.arange(len(scen)), np.zeros(self.n_slots - len(scen), dtype=int)])
+        return scen.subset(idx)
+
+    def data(self, scen: ScenarioSet) -> np.ndarray:
+        """(n_data, n_slots) parameter block of a (padded) scenario set."""
+        minors = host_minor_polynomials(self.ev, scen)
+        det_mh = np.linalg.det(self.ev.host.matrices_batch(scen.host_parameters)[0])
+        cols = [minors[k] for k in self.minor_keys] + [det_mh[:, None], scen.tolerance_factors]
+        return np.hstack(cols).T
+
+    def to_unit(self, x: np.ndarray) -> np.ndarray:
+        lo, hi = self.space.lower[self.free], self.space.upper[self.free]
+        return (np.asarray(x, dtype=float)[self.free] - lo) / (hi - lo)
+
+    def from_unit(self, u: np.ndarray) -> np.ndarray:
+        x = self.space.lower.copy()
+        lo, hi = self.space.lower[self.free], self.space.upper[self.free]
+        x[self.free] = lo + (hi - lo) * np.clip(u, 0.0, 1.0)
+        return x
+
+    def factor_guess(self, x0: np.ndarray, scen: ScenarioSet) -> tuple[np.ndarray, float]:
+        """Factor unknowns (2 n_fac, N) from LAPACK eigenvalues at ``x0``, and the worst growth [1/s]."""
+        lam = self.ev.eigenvalues(x0, scen)[0] / self.space.omega_ref_rad_per_s
+        F = np.empty((2 * self.n_fac, len(scen)))
+        for s in range(len(scen)):
+            b, c = pair_factors(lam[s])
+            F[:, s] = np.concatenate([b / (2.0 * self.s_t), c])
+        return F, float(lam.real.max()) * self.space.omega_ref_rad_per_s
+
+    def solve(
+        self,
+        scen: ScenarioSet,
+        objective: str,
+        x0: np.ndarray,
+        margin_per_s: float = 0.0,
+        warm: "NLPSolution | None" = None,
+    ) -> "NLPSolution":
+        """One IPOPT solve on ``scen`` from design ``x0``; ``warm`` reuses a previous solution's
+        unknowns for its scenarios (the first ones of ``scen``)."""
+        if objective not in OBJECTIVES:
+            raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
+        sig = self.options.sigma_scale_per_s
+        x0 = self.space.clip(x0)
+        full = self.padded(scen)
+        F, worst = self.factor_guess(x0, full)
+        z0 = worst / sig + 1e-3
+        z_hi = -margin_per_s / sig if objective == "min_mass" else np.inf
+        if warm is not None:
+            F_prev = warm.w[self.free.size + 1 :].reshape(self.n_slots, 2 * self.n_fac).T
+            F[:, : warm.n_scenarios] = F_prev[:, : warm.n_scenarios]
+            z0 = max(z0, warm.z)
+        z0 = min(z0, z_hi)
+        w0 = np.concatenate([self.to_unit(x0), [z0], F.T.ravel()])
+        lbx = np.concatenate([np.zeros(self.free.size), [-np.inf], np.full(w0.size - self.free.size - 1, -np.inf)])
+        ubx = np.concatenate([np.ones(self.free.size), [z_hi], np.full(w0.size - self.free.size - 1, np.inf)])
+        weights = [1.0, 0.0] if objective == "min_max_growth" else [0.0, 1.0]
+        p = np.concatenate([weights, self.data(full).T.ravel()])
+        t0 = time.perf_counter()
+        sol = self.solver(x0=w0, p=p, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        elapsed = time.perf_counter() - t0
+        st = self.solver.stats()
+        wv = np.array(sol["x"]).ravel()
+        gv = np.array(sol["g"]).ravel()
+        viol = float(max(np.max(self.lbg - gv, initial=0.0), np.max(gv - self.ubg, initial=0.0)))
+        viol = max(viol, float(np.max(wv[self.free.size] - z_hi, initial=0.0)))
+        status = str(st.get("return_status", "unknown"))
+        z = float(wv[self.free.size])
+        return NLPSolution(
+            x=self.from_unit(wv[: self.free.size]),
+            z=z,
+            growth_bound_per_s=z * sig,
+            status=status,
+            success=status in SUCCESS,
+            iterations=int(st.get("iter_count", -1)),
+            time_s=elapsed,
+            constraint_violation=viol,
+            objective=float(sol["f"]),
+            n_scenarios=len(scen),
+            w=wv,
+        )

@@ -1,0 +1,157 @@
+"""Scenarios of the robust design: uncertain host parameters x TMD manufacturing tolerances.
+
+A scenario fixes every host parameter (one row of the host parameter vector) and one multiplier
+per design variable (the tolerance corner; 1 = nominal). The drift factor ``ky_drift`` scales
+``ky_N_per_m`` (ky = r * ky_nominal); any other uncertain parameter is a host parameter name with
+an absolute range. The factory is "rockit style": axes are declared once, and the same
+declaration yields the sparse optimisation samples and the dense verification grid.
+"""
+
+from __future__ import annotations
+
+import itertools
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..models import SymbolicModel
+
+DRIFT = "ky_drift"
+DRIFT_TARGET = "ky_N_per_m"
+SAMPLINGS = ("uniform", "chebyshev")
+DESIGN_VARIABLES = ("mass_ratio", "tuning_ratio", "damping_ratio")
+
+
+def sample_axis(low: float, high: float, count: int, sampling: str = "uniform") -> np.ndarray:
+    """Ascending samples on [low, high]; both ends always included.
+
+    ``chebyshev`` uses the Chebyshev-Gauss-Lobatto points (extrema of T_{count-1}), which cluster
+    at the ends of the range, where the worst case of a drift usually sits.
+    """
+    if sampling not in SAMPLINGS:
+        raise ValueError(f"sampling must be one of {SAMPLINGS}, got {sampling!r}")
+    if count < 1:
+        raise ValueError(f"count must be >= 1, got {count}")
+    if count == 1:
+        return np.array([0.5 * (low + high)])
+    if sampling == "uniform":
+        u = np.linspace(0.0, 1.0, count)
+    else:
+        u = 0.5 * (1.0 - np.cos(np.pi * np.arange(count) / (count - 1)))
+    return low + (high - low) * u
+
+
+@dataclass(frozen=True)
+class UncertainAxis:
+    """One uncertain parameter: ``ky_drift`` (factor) or a host parameter name (absolute)."""
+
+    parameter: str
+    low: float
+    high: float
+    samples: int = 21
+    sampling: str = "chebyshev"
+
+    def values(self, count: int | None = None, sampling: str | None = None) -> np.ndarray:
+        return sample_axis(self.low, self.high, count or self.samples, sampling or self.sampling)
+
+
+@dataclass(frozen=True)
+class ScenarioSet:
+    """N scenarios: uncertain values (N, n_u), host parameter rows (N, n_p), multipliers (N, n_x)."""
+
+    axis_names: tuple[str, ...]
+    uncertain: np.ndarray
+    host_parameters: np.ndarray
+    tolerance_factors: np.ndarray
+
+    def __len__(self) -> int:
+        return int(self.host_parameters.shape[0])
+
+    def subset(self, index: Sequence[int] | np.ndarray) -> "ScenarioSet":
+        idx = np.atleast_1d(np.asarray(index, dtype=int))
+        return ScenarioSet(self.axis_names, self.uncertain[idx], self.host_parameters[idx], self.tolerance_factors[idx])
+
+    def concat(self, other: "ScenarioSet") -> "ScenarioSet":
+        if other.axis_names != self.axis_names:
+            raise ValueError("scenario sets over different axes")
+        return ScenarioSet(
+            self.axis_names,
+            np.vstack([self.uncertain, other.uncertain]),
+            np.vstack([self.host_parameters, other.host_parameters]),
+            np.vstack([self.tolerance_factors, other.tolerance_factors]),
+        )
+
+    def where(self, i: int) -> dict[str, float]:
+        """Uncertain parameter -> value of scenario ``i`` (JSON-ready)."""
+        return {n: float(v) for n, v in zip(self.axis_names, self.uncertain[i])}
+
+
+def tolerance_corners(relative: Mapping[str, float], n_tmd: int, include_nominal: bool = True) -> np.ndarray:
+    """Multipliers (n_c, 3 n_tmd) for every corner of the relative tolerance box.
+
+    ``relative`` maps a design variable name to its relative tolerance (0.02 = +-2 %); variables
+    with zero tolerance do not multiply the corner count. The nominal design (all ones) is the
+    first row when ``include_nominal``.
+    """
+    for key in relative:
+        if key not in DESIGN_VARIABLES:
+            raise KeyError(f"tolerance for unknown design variable {key!r}; known: {DESIGN_VARIABLES}")
+    cols = [
+        (i * 3 + DESIGN_VARIABLES.index(name), float(tol))
+        for i in range(n_tmd)
+        for name, tol in relative.items()
+        if tol > 0
+    ]
+    rows = [np.ones(3 * n_tmd)] if include_nominal or not cols else []
+    for signs in itertools.product((-1.0, 1.0), repeat=len(cols)):
+        f = np.ones(3 * n_tmd)
+        for (j, tol), s in zip(cols, signs):
+            f[j] = 1.0 + s * tol
+        rows.append(f)
+    return np.array(rows)
+
+
+def host_rows(host: SymbolicModel, axis_names: Sequence[str], values: np.ndarray) -> np.ndarray:
+    """Host parameter rows for uncertain values (N, n_u); ``ky_drift`` scales the nominal ky."""
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    columns: dict[str, np.ndarray] = {}
+    for j, name in enumerate(axis_names):
+        if name == DRIFT:
+            host.index(DRIFT_TARGET)
+            columns[DRIFT_TARGET] = values[:, j] * host.nominal[DRIFT_TARGET]
+        else:
+            host.index(name)
+            columns[name] = values[:, j]
+    if not columns:
+        return np.tile(host.parameter_vector(), (values.shape[0], 1))
+    return host.parameter_batch(columns)
+
+
+def scenario_product(
+    host: SymbolicModel,
+    axes: Sequence[UncertainAxis],
+    corners: np.ndarray,
+    counts: Sequence[int] | None = None,
+    sampling: str | None = None,
+) -> ScenarioSet:
+    """Tensor product of the axes' samples with the tolerance corners.
+
+    ``counts``/``sampling`` override each axis' own (dense verification uses uniform grids).
+    """
+    names = tuple(a.parameter for a in axes)
+    if len(set(names)) != len(names):
+        raise ValueError(f"uncertain parameters repeated: {names}")
+    grids = [a.values(c, sampling) for a, c in zip(axes, counts or [None] * len(axes))]
+    pts = np.array(list(itertools.product(*grids))) if grids else np.zeros((1, 0))
+    corners = np.atleast_2d(corners)
+    n_p, n_c = pts.shape[0], corners.shape[0]
+    unc = np.repeat(pts, n_c, axis=0)
+    fac = np.tile(corners, (n_p, 1))
+    return ScenarioSet(names, unc, host_rows(host, names, unc), fac)
+
+
+def point_scenarios(host: SymbolicModel, axis_names: Sequence[str], values: np.ndarray, factors: np.ndarray) -> ScenarioSet:
+    """Scenarios at given uncertain values and multipliers (row-aligned)."""
+    values = np.atleast_2d(np.asarray(values, dtype=float)).reshape(-1, len(axis_names))
+    return ScenarioSet(tuple(axis_names), values, host_rows(host, axis_names, values), np.atleast_2d(factors))

@@ -1,0 +1,214 @@
+"""Independent verification with LAPACK: spectral abscissa at scenarios and on dense grids.
+
+Nothing here uses the optimiser's polynomial factors: the TMD matrices are assembled numerically
+(same topology as :func:`tmd_design.models.with_tmds`, checked in the tests) and every growth rate
+is the largest real part of a LAPACK eigenvalue of the SI state matrix.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..models import SymbolicModel, state_matrix
+from ..stability import eigenvalues
+from .scenarios import DESIGN_VARIABLES, ScenarioSet, UncertainAxis, scenario_product
+from .space import DesignSpace
+
+CHUNK_MATRICES = 20000  # matrices per LAPACK batch: bounds memory at ~60 MB for 3 DOF
+
+
+@dataclass(frozen=True)
+class Evaluator:
+    """Numeric M, D, K and growth rates of host + TMDs for batches of designs and scenarios."""
+
+    host: SymbolicModel
+    space: DesignSpace
+    _host_dof: tuple[int, ...] = field(init=False, repr=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "_host_dof", tuple(self.host.dof_names.index(t.dof) for t in self.space.tmds))
+
+    def matrices(self, X: np.ndarray, scen: ScenarioSet) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M, D, K) of shape (n_design, n_scenario, n, n) in SI units."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        Mh, Dh, Kh = self.host.matrices_batch(scen.host_parameters)
+        nh, nt = self.host.n_dof, self.space.n_tmd
+        n, nd, ns = nh + nt, X.shape[0], len(scen)
+        Xe = X[:, None, :] * scen.tolerance_factors[None, :, :]
+        out = []
+        for H in (Mh, Dh, Kh):
+            Z = np.zeros((nd, ns, n, n))
+            Z[:, :, :nh, :nh] = H[None]
+            out.append(Z)
+        M, D, K = out
+        w = self.space.omega_ref_rad_per_s
+        for i, j in enumerate(self._host_dof):
+            r = nh + i
+            m = Xe[..., 3 * i] * self.space.host_mass_kg[i]
+            om = Xe[..., 3 * i + 1] * w
+            k = m * om**2
+            d = 2.0 * Xe[..., 3 * i + 2] * m * om
+            M[..., r, r] = m
+            for Z, c in ((K, k), (D, d)):
+                Z[..., j, j] += c
+                Z[..., r, r] += c
+                Z[..., j, r] -= c
+                Z[..., r, j] -= c
+        return M, D, K
+
+    def eigenvalues(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
+        """LAPACK eigenvalues, shape (n_design, n_scenario, 2 n) [1/s]."""
+        return eigenvalues(state_matrix(*self.matrices(X, scen)))
+
+    def growth(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
+        """Spectral abscissa [1/s] of every design (rows) in every scenario (columns)."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        per = max(1, CHUNK_MATRICES // max(1, len(scen)))
+        rows = []
+        for a in range(0, X.shape[0], per):
+            if len(scen) <= CHUNK_MATRICES:
+                rows.append(self.eigenvalues(X[a : a + per], scen).real.max(axis=-1))
+            else:  # one design, many scenarios: chunk the scenarios
+                cols = [
+                    self.eigenvalues(X[a : a + 1], scen.subset(np.arange(b, min(b + CHUNK_MATRICES, len(scen)))))
+                    .real.max(axis=-1)
+                    for b in range(0, len(scen), CHUNK_MATRICES)
+                ]
+                rows.append(np.hstack(cols))
+        return np.vstack(rows)
+
+    def worst(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
+        """Worst-case (max over scenarios) spectral abscissa of each design [1/s]."""
+        return self.growth(X, scen).max(axis=1)
+
+
+def host_growth(host: SymbolicModel, scen: ScenarioSet) -> np.ndarray:
+    """Spectral abscissa of the bare host (no TMD) in each scenario (tolerances ignored)."""
+    M, D, K = host.matrices_batch(scen.host_parameters)
+    return eigenvalues(state_matrix(M, D, K)).real.max(axis=-1)
+
+
+def dense_counts(axes: Sequence[UncertainAxis], points_1d: int, points_2d: int) -> list[int]:
+    """Per-axis dense counts: ``points_1d`` for one axis, ``points_2d`` per axis for more."""
+    return [points_1d if len(axes) == 1 else points_2d] * len(axes)
+
+
+@dataclass(frozen=True)
+class Verification:
+    """LAPACK verification of one design on the scenarios and on a dense grid."""
+
+    worst_case_growth_rate: float
+    worst_case_at: dict[str, float]
+    worst_case_factors: tuple[float, ...]
+    scenario_worst_growth_rate: float
+    dense_worst_growth_rate: float
+    n_dense: int
+    dense_index: int
+    dense: ScenarioSet = field(repr=False)
+    dense_growth: np.ndarray = field(repr=False)
+
+    @property
+    def gap(self) -> float:
+        """Dense worst minus sampled worst [1/s]; > 0 means the samples missed the worst case."""
+        return self.dense_worst_growth_rate - self.scenario_worst_growth_rate
+
+
+def verify_design(
+    ev: Evaluator,
+    x: np.ndarray,
+    scen: ScenarioSet,
+    axes: Sequence[UncertainAxis],
+    corners: np.ndarray,
+    counts: Sequence[int],
+) -> Verification:
+    """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners)."""
+    g_s = ev.growth(x, scen)[0]
+    dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
+    g_d = ev.growth(x, dense)[0]
+    i_d, i_s = int(np.argmax(g_d)), int(np.argmax(g_s))
+    if g_d[i_d] >= g_s[i_s]:
+        at, fac, worst = dense.where(i_d), dense.tolerance_factors[i_d], float(g_d[i_d])
+    else:
+        at, fac, worst = scen.where(i_s), scen.tolerance_factors[i_s], float(g_s[i_s])
+    return Verification(
+        worst_case_growth_rate=worst,
+        worst_case_at=at,
+        worst_case_factors=tuple(float(f) for f in fac),
+        scenario_worst_growth_rate=float(g_s[i_s]),
+        dense_worst_growth_rate=float(g_d[i_d]),
+        n_dense=len(dense),
+        dense_index=i_d,
+        dense=dense,
+        dense_growth=g_d,
+    )
+
+
+def dense_worst(
+    ev: Evaluator, X: np.ndarray, axes: Sequence[UncertainAxis], corners: np.ndarray, counts: Sequence[int]
+) -> np.ndarray:
+    """Dense-grid worst case of each design row (no sampled scenarios) [1/s]."""
+    dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
+    return ev.worst(X, dense)
+
+
+def sensitivity(
+    ev: Evaluator,
+    x: np.ndarray,
+    axes: Sequence[UncertainAxis],
+    counts: Sequence[int],
+    tolerances: Mapping[str, float],
+    reference_worst: float,
+    default_relative_step: float = 0.01,
+) -> dict[str, dict[str, float | bool]]:
+    """Worst case when each free variable alone moves by +-its relative tolerance.
+
+    Each perturbed design is verified on the dense grid at the nominal tolerance corner.
+    ``degradation_per_s`` is the larger perturbed worst case minus ``reference_worst`` (the
+    verified worst case of the design); variables without a stated tolerance move by
+    ``default_relative_step`` and say so (``from_tolerance`` False).
+    """
+    x = np.asarray(x, dtype=float)
+    space = ev.space
+    names = space.names
+    rows, meta = [], []
+    for i in np.flatnonzero(space.free):
+        kind = DESIGN_VARIABLES[i % 3]
+        tol = float(tolerances.get(kind, 0.0))
+        step = tol if tol > 0 else default_relative_step
+        for s in (-1.0, 1.0):
+            xp = x.copy()
+            xp[i] = x[i] * (1.0 + s * step)
+            rows.append(xp)
+        meta.append((names[i], step, tol > 0))
+    if not rows:
+        return {}
+    nominal = np.ones((1, x.size))
+    w = dense_worst(ev, np.array(rows), axes, nominal, counts)
+    out = {}
+    for k, (name, step, from_tol) in enumerate(meta):
+        lo, hi = float(w[2 * k]), float(w[2 * k + 1])
+        i = names.index(name)
+        out[name] = {
+            "relative_step": step,
+            "from_tolerance": from_tol,
+            "worst_minus_per_s": lo,
+            "worst_plus_per_s": hi,
+            "degradation_per_s": max(lo, hi) - reference_worst,
+            "slope_per_s_per_unit": (hi - lo) / (2.0 * step * x[i]) if x[i] != 0 else 0.0,
+        }
+    return out
+
+
+def local_perturbations(space: DesignSpace, x: np.ndarray, relative_step: float) -> np.ndarray:
+    """Designs with one free variable moved by +-step (relative to its box width), clipped."""
+    rows = []
+    width = space.upper - space.lower
+    for i in np.flatnonzero(space.free):
+        for s in (-1.0, 1.0):
+            xp = np.array(x, dtype=float)
+            xp[i] += s * relative_step * width[i]
+            rows.append(space.clip(xp))
+    return np.array(rows)

@@ -1,0 +1,734 @@
+"""Identify the dominant growing mode (frequency, growth rate) of a measured signal.
+
+Model of the window: x(t) = c0 + sum_k A_k exp(sigma_k t) cos(omega_k t + phi_k) (+ real exponential
+terms) + white noise. The constant c0 is a model term, not a removed mean: the mean of a growing
+signal is not its offset, and subtracting it would bias every pole.
+
+Method, in order:
+
+1. **Band and decimation.** The strongest spectral peak f_peak sets the analysis band
+   f_max = 3 f_peak (or ``max_frequency_hz``); the signal is low-pass filtered by a Kaiser FIR and
+   decimated so that f_max sits below the new Nyquist frequency. The filter is applied in "valid"
+   mode (only outputs whose whole filter support lies in the data), so each exponential z^n comes out
+   as H(z) z^n exactly: the poles are untouched and there is no edge transient.
+2. **Matrix pencil** (Hua & Sarkar 1990, SVD-truncated, the shift-invariance form shared with
+   ESPRIT) on the Hankel matrix of the decimated samples with pencil parameter L = N/3. The model
+   order is the number of singular values above a noise threshold: the squared singular values of a
+   Hankel matrix of white noise are close to exponentially distributed (they sample the periodogram),
+   so the threshold is median(s^2) / ln 2 * (ln n + 3), about a 5 % chance that any pure-noise
+   singular value passes.
+3. **Variable-projection least squares** (Golub & Pereyra) refines the poles on the original
+   samples of the window (the maximum-likelihood estimate under white noise), with the linear
+   amplitudes eliminated; components whose fitted energy is not significantly above the noise are
+   dropped first.
+4. **Uncertainty**: the asymptotic (Gauss-Newton) covariance s^2 (J^T J)^-1 of the refined poles,
+   with s^2 the residual variance, scaled by the ratio of the residual spectral density near the
+   identified frequency to its mean (the variance of a narrow-band parameter depends on the noise
+   density at that frequency, Whittle), so that coloured noise or a local misfit widen it.
+5. **Dominant growing mode**: among oscillatory modes (0 < f < band) with growth rate > 0 and an
+   energy at least ``min_energy_fraction`` of the most energetic mode, the one with the largest
+   energy in the window. With no growing mode, the most energetic one is returned with
+   ``growing = False``.
+
+Amplitudes and the fitted curve are finally computed by linear least squares on the original
+(undecimated) samples with the refined poles. I/O (:func:`load_signal`) and plotting
+(:func:`plot_identification`) are separate from the computation (:func:`identify_signal`).
+"""
+
+from __future__ import annotations
+
+import csv
+import difflib
+import math
+import pathlib
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy import linalg, optimize
+from scipy import signal as sps
+
+from .spec.base import Positive, Strict
+
+TIME_COLUMN_NAMES = ("time_s", "t", "time", "t_s")
+MIN_SAMPLES = 64
+MAX_REFINE_SAMPLES = 200_000
+
+
+class SignalError(ValueError):
+    """A signal that cannot be read or identified; the message names the source."""
+
+
+# --------------------------------------------------------------------------------------------------
+# Results
+
+
+@dataclass(frozen=True)
+class IdentifiedMode:
+    """The dominant growing mode identified from one signal window.
+
+    ``frequency_hz`` is the damped frequency Im(lambda) / (2 pi), ``growth_rate`` = Re(lambda) [1/s];
+    the ``*_std`` fields are one standard error. ``all_modes`` holds every oscillatory mode of the
+    fitted model as (frequency_hz, growth_rate, amplitude at the window start), sorted by frequency.
+    ``window`` is (t_start_s, t_end_s) of the samples used.
+    """
+
+    frequency_hz: float
+    growth_rate: float
+    frequency_std_hz: float
+    growth_rate_std: float
+    damping_ratio_classical: float
+    all_modes: tuple[tuple[float, float, float], ...]
+    source: str
+    channel: str | None
+    window: tuple[float, float]
+    growing: bool = True
+    amplitude: float = 0.0
+    offset: float = 0.0
+    sample_rate_hz: float = 0.0
+    analysis_rate_hz: float = 0.0
+    model_order: int = 0
+    residual_rms: float = 0.0
+    snr_db: float = 0.0
+    # The data behind the figure; not part of equality or the summary.
+    t_s: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False, compare=False)
+    x: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False, compare=False)
+    fitted: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False, compare=False)
+    dominant_component: np.ndarray = field(default_factory=lambda: np.zeros(0), repr=False, compare=False)
+
+    @property
+    def eigenvalue(self) -> complex:
+        """lambda = growth_rate + i 2 pi frequency_hz [1/s], the target of a calibration."""
+        return complex(self.growth_rate, 2.0 * math.pi * self.frequency_hz)
+
+    @property
+    def damping_ratio_squeal(self) -> float:
+        """-2 Re(lambda) / Im(lambda), the complex-eigenvalue-analysis convention."""
+        return -2.0 * self.growth_rate / (2.0 * math.pi * self.frequency_hz)
+
+    def to_summary(self) -> dict:
+        return {
+            "frequency_hz": float(self.frequency_hz),
+            "growth_rate_per_s": float(self.growth_rate),
+            "frequency_std_hz": float(self.frequency_std_hz),
+            "growth_rate_std_per_s": float(self.growth_rate_std),
+            "damping_ratio_classical": float(self.damping_ratio_classical),
+            "damping_ratio_squeal": float(self.damping_ratio_squeal),
+            "growing": bool(self.growing),
+            "amplitude_at_window_start": float(self.amplitude),
+            "offset": float(self.offset),
+            "all_modes": [
+                {"frequency_hz": float(f), "growth_rate_per_s": float(g), "amplitude": float(a)}
+                for f, g, a in self.all_modes
+            ],
+            "source": self.source,
+            "channel": self.channel,
+            "window_s": [float(self.window[0]), float(self.window[1])],
+            "sample_rate_hz": float(self.sample_rate_hz),
+            "analysis_rate_hz": float(self.analysis_rate_hz),
+            "model_order": int(self.model_order),
+            "residual_rms": float(self.residual_rms),
+            "snr_db_estimated": float(self.snr_db),
+        }
+
+    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
+        fig_dir = pathlib.Path(fig_dir)
+        fig_dir.mkdir(parents=True, exist_ok=True)
+        plot_identification(self, fig_dir / "identification.png")
+        ch = f", channel `{self.channel}`" if self.channel else ""
+        rows = "\n".join(
+            f"| {f:.3f} | {g:+.3f} | {a:.4g} |" for f, g, a in self.all_modes
+        )
+        verdict = "growing (unstable)" if self.growing else "no growing mode found: least-damped energetic mode"
+        return (
+            "## Mode identified from the signal\n\n"
+            f"Source `{self.source}`{ch}, window {self.window[0]:.4f} to {self.window[1]:.4f} s, "
+            f"sampled at {self.sample_rate_hz:.6g} Hz, analysed at {self.analysis_rate_hz:.6g} Hz "
+            f"(matrix pencil, order {self.model_order}, refined by variable-projection least squares).\n\n"
+            f"- Dominant mode, {verdict}: **f = {self.frequency_hz:.3f} +/- {self.frequency_std_hz:.3f} Hz**, "
+            f"**growth rate sigma = {self.growth_rate:+.3f} +/- {self.growth_rate_std:.3f} 1/s** "
+            "(one standard error, residual-based)\n"
+            f"- Damping ratio: classical -sigma/|lambda| = {self.damping_ratio_classical:+.5f}; "
+            f"squeal convention -2 sigma/omega = {self.damping_ratio_squeal:+.5f}\n"
+            f"- Offset {self.offset:.4g}, residual RMS {self.residual_rms:.4g}, "
+            f"estimated SNR {self.snr_db:.1f} dB (fitted modal power / residual power)\n\n"
+            "| frequency [Hz] | growth rate [1/s] | amplitude at window start |\n|---|---|---|\n"
+            f"{rows}\n\n"
+            f"![identification]({rel}/identification.png)\n"
+        )
+
+
+class SignalSource(Strict):
+    """YAML ``target: {signal: ..., channel: ...}``: a measured signal to identify the mode from."""
+
+    signal: str
+    channel: str | None = None
+    sample_rate_hz: Positive | None = None
+    t_start_s: float | None = None
+    t_end_s: float | None = None
+    max_frequency_hz: Positive | None = None
+
+
+# --------------------------------------------------------------------------------------------------
+# Reading
+
+
+def load_signal(
+    path: str | pathlib.Path, channel: str | int | None = None, sample_rate_hz: float | None = None
+) -> tuple[np.ndarray, np.ndarray, str]:
+    """Read one channel of a CSV or WAV file.
+
+    CSV: a header row of column names (lines starting with ``#`` before it are skipped); time from a
+    column named one of ``time_s, t, time, t_s`` or from ``sample_rate_hz``. WAV: the sample rate
+    comes from the file; integer samples are scaled to a full scale of 1; channels are named
+    ``"0", "1", ...``. Returns (t_s, x, channel_name).
+
+    Raises
+    ------
+    SignalError
+        Missing or unreadable file, unknown channel (with a suggestion), non-uniform or missing
+        time base, non-finite values, too few samples.
+    """
+    path = pathlib.Path(path)
+    if not path.is_file():
+        raise SignalError(f"{path}: signal file not found")
+    suffix = path.suffix.lower()
+    if suffix == ".wav":
+        t, x, name = _load_wav(path, channel, sample_rate_hz)
+    elif suffix in (".csv", ".txt"):
+        t, x, name = _load_csv(path, channel, sample_rate_hz)
+    else:
+        raise SignalError(f"{path}: unsupported signal format {suffix!r} (use .csv or .wav)")
+    if x.size < MIN_SAMPLES:
+        raise SignalError(f"{path}: only {x.size} samples, at least {MIN_SAMPLES} are needed")
+    return t, x, name
+
+
+def _pick_channel(path: pathlib.Path, names: list[str], channel: str | int | None) -> int:
+    if channel is None:
+        if len(names) == 1:
+            return 0
+        raise SignalError(f"{path}: several channels {names}; choose one with channel=...")
+    key = str(channel)
+    if key in names:
+        return names.index(key)
+    lowered = [n.lower() for n in names]
+    if key.lower() in lowered:
+        return lowered.index(key.lower())
+    close = difflib.get_close_matches(key, names, n=1, cutoff=0.5)
+    hint = f"; did you mean {close[0]!r}?" if close else ""
+    raise SignalError(f"{path}: unknown channel {key!r} (available: {', '.join(names)}){hint}")
+
+
+def _load_csv(
+    path: pathlib.Path, channel: str | int | None, sample_rate_hz: float | None
+) -> tuple[np.ndarray, np.ndarray, str]:
+    try:
+        with path.open(newline="") as fh:
+            lines = [ln for ln in fh if ln.strip() and not ln.lstrip().startswith("#")]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SignalError(f"{path}: cannot read ({exc})") from None
+    if len(lines) < 2:
+        raise SignalError(f"{path}: no data rows after the header")
+    rows = list(csv.reader(lines))
+    header = [h.strip() for h in rows[0]]
+    try:
+        data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
+    except ValueError:
+        bad = next(i for i, r in enumerate(rows[1:], start=2) if not _all_float(r))
+        raise SignalError(f"{path}: non-numeric value in data row {bad} (header must be the only text row)") from None
+    if data.ndim != 2 or data.shape[1] != len(header):
+        raise SignalError(f"{path}: rows do not all have the {len(header)} columns of the header")
+    lowered = [h.lower() for h in header]
+    time_idx = next((lowered.index(n) for n in TIME_COLUMN_NAMES if n in lowered), None)
+    names = [h for i, h in enumerate(header) if i != time_idx]
+    if not names:
+        raise SignalError(f"{path}: no signal column besides the time column")
+    col = _pick_channel(path, names, channel)
+    name = names[col]
+    x = data[:, header.index(name)]
+    if time_idx is not None:
+        t = data[:, time_idx]
+        fs = 1.0 / uniform_sample_interval(t, str(path))
+        if sample_rate_hz is not None and abs(fs - sample_rate_hz) > 1e-3 * sample_rate_hz:
+            raise SignalError(
+                f"{path}: time column gives {fs:.6g} Hz but sample_rate_hz = {sample_rate_hz:.6g}"
+            )
+    elif sample_rate_hz is not None:
+        t = np.arange(x.size) / float(sample_rate_hz)
+    else:
+        raise SignalError(
+            f"{path}: no time column (one of {', '.join(TIME_COLUMN_NAMES)}) and no sample_rate_hz given"
+        )
+    _check_finite(x, str(path))
+    return t, x, name
+
+
+def _all_float(row: list[str]) -> bool:
+    try:
+        [float(v) for v in row]
+    except ValueError:
+        return False
+    return True
+
+
+def _load_wav(
+    path: pathlib.Path, channel: str | int | None, sample_rate_hz: float | None
+) -> tuple[np.ndarray, np.ndarray, str]:
+    from scipy.io import wavfile
+
+    try:
+        fs, data = wavfile.read(path)
+    except (ValueError, OSError) as exc:
+        raise SignalError(f"{path}: cannot read WAV ({exc})") from None
+    if sample_rate_hz is not None and abs(fs - sample_rate_hz) > 1e-3 * sample_rate_hz:
+        raise SignalError(f"{path}: WAV sample rate is {fs} Hz but sample_rate_hz = {sample_rate_hz:.6g}")
+    data = np.asarray(data)
+    if np.issubdtype(data.dtype, np.integer):
+        info = np.iinfo(data.dtype)
+        # Unsigned 8-bit WAV is offset binary; scale every integer format to a full scale of 1.
+        data = (data.astype(float) - (info.max + 1) / 2 if info.min == 0 else data.astype(float)) / (
+            (info.max + 1) / (2 if info.min == 0 else 1)
+        )
+    data = data.astype(float).reshape(data.shape[0], -1)
+    names = [str(i) for i in range(data.shape[1])]
+    col = _pick_channel(path, names, channel)
+    x = data[:, col]
+    _check_finite(x, str(path))
+    return np.arange(x.size) / float(fs), x, names[col]
+
+
+def _check_finite(x: np.ndarray, source: str) -> None:
+    bad = np.flatnonzero(~np.isfinite(x))
+    if bad.size:
+        raise SignalError(f"{source}: non-finite sample at index {int(bad[0])}")
+
+
+def uniform_sample_interval(t: np.ndarray, source: str = "signal") -> float:
+    """The sample interval of a uniform, increasing time vector; SignalError otherwise.
+
+    Steps may deviate from the mean step by 1 % (rounding of printed time stamps), not more.
+    """
+    t = np.asarray(t, dtype=float)
+    if t.ndim != 1 or t.size < 2:
+        raise SignalError(f"{source}: time vector needs at least two samples")
+    _check_finite(t, source)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    steps = np.diff(t)
+    if dt <= 0 or np.any(steps <= 0):
+        raise SignalError(f"{source}: time column is not strictly increasing")
+    worst = int(np.argmax(np.abs(steps - dt)))
+    if abs(steps[worst] - dt) > 1e-2 * dt:
+        raise SignalError(
+            f"{source}: non-uniform time column (step {steps[worst]:.6g} s at row {worst + 1} vs mean "
+            f"{dt:.6g} s); resample to a uniform grid first"
+        )
+    return float(dt)
+
+
+# --------------------------------------------------------------------------------------------------
+# Identification
+
+
+def identify_file(
+    path: str | pathlib.Path,
+    channel: str | int | None = None,
+    sample_rate_hz: float | None = None,
+    t_start_s: float | None = None,
+    t_end_s: float | None = None,
+    **kwargs,
+) -> IdentifiedMode:
+    """Read a CSV/WAV signal (see :func:`load_signal`) and identify its dominant growing mode.
+
+    Extra keyword arguments go to :func:`identify_signal`.
+    """
+    t, x, name = load_signal(path, channel, sample_rate_hz)
+    return identify_signal(t, x, t_start_s=t_start_s, t_end_s=t_end_s, source=str(path), channel=name, **kwargs)
+
+
+def identify_source(spec: SignalSource, base_dir: pathlib.Path | None = None) -> IdentifiedMode:
+    """Identify from a YAML :class:`SignalSource`; a relative path is taken from ``base_dir``."""
+    path = pathlib.Path(spec.signal)
+    if base_dir is not None and not path.is_absolute():
+        path = pathlib.Path(base_dir) / path
+    return identify_file(
+        path,
+        channel=spec.channel,
+        sample_rate_hz=spec.sample_rate_hz,
+        t_start_s=spec.t_start_s,
+        t_end_s=spec.t_end_s,
+        max_frequency_hz=spec.max_frequency_hz,
+    )
+
+
+def identify_signal(
+    t_or_fs: np.ndarray | float,
+    x: np.ndarray,
+    *,
+    t_start_s: float | None = None,
+    t_end_s: float | None = None,
+    max_frequency_hz: float | None = None,
+    model_order: int | None = None,
+    max_order: int = 30,
+    min_energy_fraction: float = 0.01,
+    source: str = "signal",
+    channel: str | None = None,
+) -> IdentifiedMode:
+    """Identify the dominant growing mode of a uniformly sampled signal.
+
+    Parameters
+    ----------
+    t_or_fs
+        Time vector [s] (uniform) or the sample rate [Hz] (time then starts at 0).
+    x
+        Samples, one channel.
+    t_start_s, t_end_s
+        Analysis window (inclusive), in the time base of ``t_or_fs``; default the whole record.
+        Choose the linear growth phase: saturation to a limit cycle is not an exponential.
+    max_frequency_hz
+        Upper end of the analysis band; default three times the strongest spectral peak.
+    model_order
+        Number of complex exponentials in the pencil (2 per oscillatory mode, 1 for the offset);
+        default chosen from the singular values, at most ``max_order``.
+    min_energy_fraction
+        A growing mode must carry at least this fraction of the largest modal energy to be dominant.
+    source, channel
+        Names used in messages and in the result.
+
+    Returns
+    -------
+    IdentifiedMode
+    """
+    x = np.asarray(x, dtype=float)
+    if x.ndim != 1:
+        raise SignalError(f"{source}: expected one channel (1-D samples), found shape {x.shape}")
+    _check_finite(x, source)
+    if np.ndim(t_or_fs) == 0:
+        fs = float(t_or_fs)
+        if not (math.isfinite(fs) and fs > 0):
+            raise SignalError(f"{source}: sample rate must be a positive number, found {t_or_fs}")
+        t = np.arange(x.size) / fs
+    else:
+        t = np.asarray(t_or_fs, dtype=float)
+        if t.shape != x.shape:
+            raise SignalError(f"{source}: time vector has {t.size} samples, signal has {x.size}")
+        fs = 1.0 / uniform_sample_interval(t, source)
+    lo = t[0] if t_start_s is None else t_start_s
+    hi = t[-1] if t_end_s is None else t_end_s
+    sel = (t >= lo - 1e-9 / fs) & (t <= hi + 1e-9 / fs)
+    if sel.sum() < MIN_SAMPLES:
+        raise SignalError(
+            f"{source}: window [{lo:.6g}, {hi:.6g}] s holds {int(sel.sum())} samples, at least {MIN_SAMPLES} are needed"
+        )
+    t, x = t[sel], x[sel]
+    tau = t - t[0]  # amplitudes refer to the window start
+
+    f_max = _analysis_band(x, fs, max_frequency_hz, source)
+    y, tau_y, fs_y = _decimate_valid(x, tau, fs, f_max)
+    if y.size < MIN_SAMPLES:
+        raise SignalError(f"{source}: too few samples ({y.size}) after decimation to the {f_max:.4g} Hz band")
+
+    lam, order = _matrix_pencil(y, fs_y, model_order, max_order)
+    osc, real = _split_poles(lam, fs_y, f_max, tau_y[-1])
+    osc, real = _drop_insignificant(y, tau_y, osc, real)
+    if osc.size == 0:
+        raise SignalError(f"{source}: no oscillatory mode found above the noise in 0 to {f_max:.4g} Hz")
+    # Refine on the original samples: the FIR underweights the last (numtaps - 1) / 2 samples, which
+    # for a growing mode carry much of the information (20 % of the energy in the test case), so
+    # refining on the decimated samples costs ~20 % in the growth-rate error. Very long records are
+    # refined on the decimated samples to bound the cost.
+    if x.size <= MAX_REFINE_SAMPLES:
+        osc, real, cov = _refine(x, tau, osc, real)
+    else:
+        osc, real, cov = _refine(y, tau_y, osc, real)
+
+    # Amplitudes, energies and the fit on the original samples.
+    B = _basis(tau, osc, real)
+    coef, *_ = linalg.lstsq(B, x, lapack_driver="gelsy")
+    fitted = B @ coef
+    resid = x - fitted
+    n_osc = osc.size
+    comps = [B[:, 1 + 2 * k : 3 + 2 * k] @ coef[1 + 2 * k : 3 + 2 * k] for k in range(n_osc)]
+    energy = np.array([float(c @ c) for c in comps])
+    amp = np.hypot(coef[1 : 1 + 2 * n_osc : 2], coef[2 : 2 + 2 * n_osc : 2])
+
+    significant = energy >= min_energy_fraction * energy.max()
+    growing = significant & (osc.real > 0)
+    pool = np.flatnonzero(growing) if growing.any() else np.flatnonzero(significant)
+    d = int(pool[np.argmax(energy[pool])])
+
+    # Coloured noise: scale the white-noise covariance by the residual density near f_d.
+    f_d = osc[d].imag / (2 * np.pi)
+    if x.size <= MAX_REFINE_SAMPLES:
+        scale = _local_noise_ratio(resid, fs, f_d)
+    else:
+        y_fit = _basis(tau_y, osc, real) @ linalg.lstsq(_basis(tau_y, osc, real), y, lapack_driver="gelsy")[0]
+        scale = _local_noise_ratio(y - y_fit, fs_y, f_d)
+    var_sigma = cov[2 * d, 2 * d] * scale
+    var_omega = cov[2 * d + 1, 2 * d + 1] * scale
+
+    order_f = np.argsort(osc.imag)
+    all_modes = tuple(
+        (float(osc[k].imag / (2 * np.pi)), float(osc[k].real), float(amp[k])) for k in order_f
+    )
+    modal = fitted - coef[0]
+    p_sig = float(np.mean(modal**2))
+    p_noise = float(np.mean(resid**2))
+    lam_d = osc[d]
+    return IdentifiedMode(
+        frequency_hz=float(f_d),
+        growth_rate=float(lam_d.real),
+        frequency_std_hz=float(math.sqrt(max(var_omega, 0.0)) / (2 * np.pi)),
+        growth_rate_std=float(math.sqrt(max(var_sigma, 0.0))),
+        damping_ratio_classical=float(-lam_d.real / abs(lam_d)),
+        all_modes=all_modes,
+        source=source,
+        channel=channel,
+        window=(float(t[0]), float(t[-1])),
+        growing=bool(growing.any()),
+        amplitude=float(amp[d]),
+        offset=float(coef[0]),
+        sample_rate_hz=float(fs),
+        analysis_rate_hz=float(fs_y),
+        model_order=int(order),
+        residual_rms=float(math.sqrt(p_noise)),
+        snr_db=float(10 * math.log10(p_sig / p_noise)) if p_noise > 0 else float("inf"),
+        t_s=t,
+        x=x,
+        fitted=fitted,
+        dominant_component=comps[d],
+    )
+
+
+def _analysis_band(x: np.ndarray, fs: float, max_frequency_hz: float | None, source: str) -> float:
+    """Upper band edge [Hz]: three times the strongest spectral peak, below Nyquist."""
+    nyq = fs / 2
+    if max_frequency_hz is not None:
+        if max_frequency_hz <= 0:
+            raise SignalError(f"{source}: max_frequency_hz must be > 0")
+        return float(min(max_frequency_hz, 0.8 * nyq))
+    n = x.size
+    # Mean removal is for locating the peak only; the model keeps the offset as a term.
+    spec = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(n))) ** 2
+    f = np.fft.rfftfreq(n, 1 / fs)
+    spec[f < 4 * fs / n] = 0.0  # ignore drift / the first resolution cells
+    if not np.any(spec > 0):
+        raise SignalError(f"{source}: the signal has no spectral content above the first bins")
+    f_peak = f[int(np.argmax(spec))]
+    return float(min(max(3.0 * f_peak, 20 * fs / n), 0.8 * nyq))
+
+
+def _decimate_valid(x: np.ndarray, tau: np.ndarray, fs: float, f_max: float):
+    """Low-pass (Kaiser FIR, 60 dB) and decimate so f_max < 0.8 of the new Nyquist frequency.
+
+    Only outputs whose whole filter support is inside the data are kept, so a sum of exponentials
+    stays a sum of exponentials with the same poles.
+    """
+    q = int(max(1, math.floor(fs / (2.5 * f_max))))
+    if q == 1:
+        return x, tau, fs
+    cutoff = 0.8 / q  # fraction of the original Nyquist frequency
+    width = 0.2 / q
+    numtaps, beta = sps.kaiserord(60.0, width)
+    numtaps |= 1
+    h = sps.firwin(numtaps, cutoff, window=("kaiser", beta))
+    full = np.convolve(x, h, mode="full")
+    # full[i] = sum_k h[k] x[i - k]; complete support for numtaps-1 <= i <= N-1.
+    first = numtaps - 1
+    first += (-first) % q
+    idx = np.arange(first, x.size, q)
+    return full[idx], tau[idx], fs / q
+
+
+def _matrix_pencil(y: np.ndarray, fs: float, model_order: int | None, max_order: int):
+    """Continuous-time poles lambda = fs ln z of the SVD-truncated matrix pencil, and the order."""
+    n = y.size
+    # L = N/3 is the most efficient pencil; capped because the refinement, not the pencil, sets
+    # the final accuracy and the SVD cost grows as N L^2.
+    L = max(4, min(n // 3, 160))
+    H = linalg.hankel(y[: n - L], y[n - L - 1 :])
+    _, s, Vh = linalg.svd(H, full_matrices=False, lapack_driver="gesdd")
+    if model_order is None:
+        s2 = s**2
+        thresh = np.median(s2) / math.log(2) * (math.log(s2.size) + 3.0)
+        order = int(np.count_nonzero(s2 > thresh))
+        order = max(1, min(order, max_order))
+    else:
+        order = int(min(model_order, s.size - 1))
+    V = Vh[:order].T  # (L+1, order), spans the row space: vectors (1, z, ..., z^L)
+    Phi, *_ = linalg.lstsq(V[:-1], V[1:])
+    z = linalg.eigvals(Phi)
+    z = z[np.abs(z) > 1e-12]
+    return fs * np.log(z.astype(complex)), order
+
+
+def _split_poles(lam: np.ndarray, fs: float, f_max: float, duration: float):
+    """Oscillatory poles (upper half, 0 < f < band edge) and real non-offset poles."""
+    f = lam.imag / (2 * np.pi)
+    df = 1.0 / max(duration, 1e-12)
+    # A component that grows or decays by more than e^40 over the window is not identifiable.
+    keep = np.abs(lam.real) * duration < 40.0
+    osc = lam[keep & (f > 0.25 * df) & (f < min(f_max * 1.25, 0.95 * fs / 2))]
+    real = lam[keep & (np.abs(f) < 1e-9 * fs)].real
+    # The pole nearest z = 1 is the offset, which the refinement models as an exact constant.
+    if real.size:
+        real = np.delete(real, int(np.argmin(np.abs(real))))
+    return osc, real
+
+
+def _basis(tau: np.ndarray, osc: np.ndarray, real: np.ndarray) -> np.ndarray:
+    cols = [np.ones_like(tau)]
+    for lam in osc:
+        e = np.exp(lam.real * tau)
+        cols += [e * np.cos(lam.imag * tau), e * np.sin(lam.imag * tau)]
+    for r in real:
+        cols.append(np.exp(r * tau))
+    return np.column_stack(cols)
+
+
+def _drop_insignificant(y: np.ndarray, tau: np.ndarray, osc: np.ndarray, real: np.ndarray):
+    """Drop components whose fitted energy is not 20x the noise energy of two free amplitudes."""
+    B = _basis(tau, osc, real)
+    coef, *_ = linalg.lstsq(B, y, lapack_driver="gelsy")
+    r = y - B @ coef
+    s2 = float(r @ r) / max(y.size - B.shape[1], 1)
+    keep = []
+    for k in range(osc.size):
+        c = B[:, 1 + 2 * k : 3 + 2 * k] @ coef[1 + 2 * k : 3 + 2 * k]
+        keep.append(float(c @ c) > 20.0 * 2.0 * s2)
+    keep_r = []
+    for j in range(real.size):
+        c = B[:, 1 + 2 * osc.size + j] * coef[1 + 2 * osc.size + j]
+        keep_r.append(float(c @ c) > 20.0 * s2)
+    return osc[np.array(keep, dtype=bool)], real[np.array(keep_r, dtype=bool)]
+
+
+def _refine(y: np.ndarray, tau: np.ndarray, osc: np.ndarray, real: np.ndarray):
+    """Variable-projection least squares on the poles; covariance s^2 (J^T J)^-1 of (sigma, omega)."""
+    n_o, n_r = osc.size, real.size
+    theta0 = np.concatenate([np.column_stack([osc.real, osc.imag]).ravel(), real])
+
+    def unpack(th):
+        pairs = th[: 2 * n_o].reshape(n_o, 2)
+        return pairs[:, 0] + 1j * pairs[:, 1], th[2 * n_o :]
+
+    def resid(th):
+        o, r = unpack(th)
+        B = _basis(tau, o, r)
+        coef, *_ = linalg.lstsq(B, y, lapack_driver="gelsy")
+        return y - B @ coef
+
+    dur = max(tau[-1], 1e-12)
+    # Scale: a pole moves by about 1/duration per resolution cell in both sigma and omega.
+    x_scale = np.full(theta0.size, 1.0 / dur)
+    sol = optimize.least_squares(resid, theta0, method="lm", x_scale=x_scale, xtol=1e-10, ftol=1e-12)
+    theta = sol.x
+    o, r = unpack(theta)
+    ok = sol.success and np.all(o.imag > 0) and np.all(np.abs(o.real) * dur < 40)
+    if not ok:
+        theta = theta0
+        o, r = osc, real
+    J = _jac(resid, theta, dur)
+    res = resid(theta)
+    p = theta.size + 1 + 2 * n_o + n_r
+    s2 = float(res @ res) / max(y.size - p, 1)
+    cov = s2 * linalg.pinv(J.T @ J)
+    return o, r, cov
+
+
+def _jac(fun, theta: np.ndarray, dur: float) -> np.ndarray:
+    """Central-difference Jacobian of the projected residual."""
+    h = 1e-4 / dur
+    cols = []
+    for i in range(theta.size):
+        e = np.zeros_like(theta)
+        e[i] = h
+        cols.append((fun(theta + e) - fun(theta - e)) / (2 * h))
+    return np.column_stack(cols)
+
+
+def _local_noise_ratio(r: np.ndarray, fs: float, f0: float) -> float:
+    """Residual spectral density within +-10 % of f0 (at least two Welch bins) over its mean.
+
+    Welch segments of 256 samples trade resolution for a stable estimate: the ratio multiplies a
+    variance, and its own scatter would otherwise widen the spread of the reported errors.
+    """
+    nper = int(min(r.size, 256))
+    f, P = sps.welch(r, fs=fs, nperseg=nper)
+    band = np.abs(f - f0) <= max(0.1 * f0, 2.0 * fs / nper)
+    if not band.any() or P.mean() <= 0:
+        return 1.0
+    return float(max(P[band].mean() / P.mean(), 1e-3))
+
+
+# --------------------------------------------------------------------------------------------------
+# Plotting
+
+
+def plot_identification(mode: IdentifiedMode, path: str | pathlib.Path) -> pathlib.Path:
+    """Signal with the fitted envelope, log envelope, spectrum (Hz) and pole map, to a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = pathlib.Path(path)
+    t, x = mode.t_s, mode.x
+    if t.size == 0:
+        raise ValueError("IdentifiedMode carries no samples to plot")
+    tau = t - t[0]
+    env = mode.amplitude * np.exp(mode.growth_rate * tau)
+    fig, axs = plt.subplots(2, 2, figsize=(11, 7.5))
+
+    ax = axs[0, 0]
+    ax.plot(t, x, lw=0.5, color="0.55", label="signal")
+    ax.plot(t, mode.fitted, lw=0.6, color="C0", alpha=0.8, label="fitted model")
+    ax.plot(t, mode.offset + env, color="C3", lw=1.4, label="offset +/- dominant envelope")
+    ax.plot(t, mode.offset - env, color="C3", lw=1.4)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"{mode.channel or 'signal'}")
+    ax.set_title(f"f = {mode.frequency_hz:.2f} Hz, sigma = {mode.growth_rate:+.2f} 1/s")
+    ax.legend(fontsize=8, loc="upper left")
+
+    ax = axs[0, 1]
+    # Isolate the dominant mode: remove the offset and the other fitted modes, then Hilbert envelope.
+    isolated = x - (mode.fitted - mode.dominant_component)
+    hil = np.abs(sps.hilbert(isolated))
+    ax.semilogy(t, hil, lw=0.5, color="0.55", label="|analytic signal| of dominant part")
+    ax.semilogy(t, env, color="C3", lw=1.4, label=f"A exp(sigma t), sigma = {mode.growth_rate:+.2f} 1/s")
+    ax.semilogy(t, np.full_like(t, mode.residual_rms), "k:", lw=1, label="residual RMS")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("envelope")
+    ax.legend(fontsize=8, loc="lower right")
+
+    ax = axs[1, 0]
+    n = x.size
+    fs = mode.sample_rate_hz
+    spec = np.abs(np.fft.rfft((x - mode.offset) * np.hanning(n))) * 2 / np.hanning(n).sum()
+    f = np.fft.rfftfreq(n, 1 / fs)
+    fmax = min(fs / 2, max(2.5 * max(m[0] for m in mode.all_modes), 3 * mode.frequency_hz))
+    m = f <= fmax
+    ax.semilogy(f[m], spec[m], lw=0.8, color="0.3")
+    for fk, _, _ in mode.all_modes:
+        ax.axvline(fk, color="0.7", ls="--", lw=0.8)
+    ax.axvline(mode.frequency_hz, color="C3", lw=1.2, label=f"identified {mode.frequency_hz:.2f} Hz")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("amplitude spectrum (Hann)")
+    ax.legend(fontsize=8)
+
+    ax = axs[1, 1]
+    fk = np.array([m_[0] for m_ in mode.all_modes])
+    gk = np.array([m_[1] for m_ in mode.all_modes])
+    ax.plot(fk, gk, "o", color="0.5", label="fitted modes")
+    ax.errorbar(
+        [mode.frequency_hz], [mode.growth_rate], xerr=[2 * mode.frequency_std_hz], yerr=[2 * mode.growth_rate_std],
+        fmt="s", color="C3", capsize=3, label="dominant (+/- 2 std)",
+    )
+    ax.axhline(0.0, color="k", lw=0.8, label="sigma = 0")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("growth rate sigma [1/s]")
+    ax.legend(fontsize=8)
+    fig.suptitle(f"Mode identification: {pathlib.Path(mode.source).name}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

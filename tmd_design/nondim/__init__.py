@@ -1,0 +1,66 @@
+"""Nondimensional form of the friction oscillator, its Pi groups, maps and the collapse check."""
+
+from .maps import collapse_check, design_map, pi_map, slice_growth_rate
+from .pi_groups import (
+    CanonicalTMD,
+    PiGroups,
+    critical_coupling_product,
+    divergence_coupling_product,
+    pi_groups,
+    realise_canonical_groups,
+    realise_seed_groups,
+    seed_pi2,
+    slice_point,
+    undamped_divergence_pi1,
+    undamped_flutter_pi1,
+    undamped_growth_rate,
+)
+from .result import CollapseCase, CollapseCheck, DesignMap, MarkedPoint, NondimensionalResult, PiMap
+from .run import round_trip_errors, run_nondimensional
+from .scales import (
+    NondimensionalProblem,
+    NondimTMD,
+    ReferenceScales,
+    dimensional_eigenvalues,
+    dimensionalise,
+    nondimensional_matrices,
+    nondimensional_model,
+    nondimensionalise,
+    stiffness_entries,
+)
+
+__all__ = [
+    "CanonicalTMD",
+    "CollapseCase",
+    "CollapseCheck",
+    "DesignMap",
+    "MarkedPoint",
+    "NondimTMD",
+    "NondimensionalProblem",
+    "NondimensionalResult",
+    "PiGroups",
+    "PiMap",
+    "ReferenceScales",
+    "collapse_check",
+    "critical_coupling_product",
+    "design_map",
+    "dimensional_eigenvalues",
+    "dimensionalise",
+    "divergence_coupling_product",
+    "nondimensional_matrices",
+    "nondimensional_model",
+    "nondimensionalise",
+    "pi_groups",
+    "pi_map",
+    "realise_canonical_groups",
+    "realise_seed_groups",
+    "round_trip_errors",
+    "run_nondimensional",
+    "seed_pi2",
+    "slice_growth_rate",
+    "slice_point",
+    "stiffness_entries",
+    "undamped_divergence_pi1",
+    "undamped_flutter_pi1",
+    "undamped_growth_rate",
+]

@@ -1,0 +1,1 @@
+"""Writing results: atomic output folders, summary.json, Markdown (and HTML) reports."""

@@ -1,0 +1,113 @@
+"""Write a :class:`~tmd_design.pipeline.ProblemResult` as report.md, figures and summary.json."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from ..pipeline import ProblemResult
+from .output import atomic_directory
+from .provenance import git_revision, versions
+
+SCHEMA_VERSION = 1
+FIG_DIR = "figures"
+
+
+def _clean(obj):
+    """JSON-safe: numpy to Python, non-finite floats to None (JSON has no NaN)."""
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _clean(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        f = float(obj)
+        return f if math.isfinite(f) else None
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
+def summary(result: ProblemResult) -> dict:
+    """The machine-readable interface (documented in README, section summary.json)."""
+    return _clean({
+        "schema_version": SCHEMA_VERSION,
+        "problem": result.name,
+        "source": result.source,
+        "status": result.status,
+        "messages": list(result.messages),
+        "versions": versions(),
+        "git_revision": git_revision(Path(__file__).parent),
+        "input": result.problem.model_dump(mode="json"),
+        "model": {
+            "family": result.space.model.name,
+            "description": result.space.model.description,
+            "dof_names": list(result.space.model.dof_names),
+            "parameters": dict(result.space.model.nominal),
+        },
+        "studies": [s.to_summary() for s in result.studies],
+        "timings_s": result.timings_s,
+    })
+
+
+def _matrix_md(label: str, X: np.ndarray) -> str:
+    rows = ["[" + ", ".join(f"{v:.6g}" for v in row) + "]" for row in X]
+    return f"- {label} = [" + ", ".join(rows) + "]"
+
+
+def markdown(result: ProblemResult, fig_dir: Path) -> str:
+    model = result.space.model
+    M, D, K = model.evaluate()
+    parts = [
+        f"# tmd_design report: {result.name}",
+        "",
+        result.problem.description.strip(),
+        "",
+        f"Status: **{result.status}**" + ("" if not result.messages else " — " + "; ".join(result.messages)),
+        "",
+        "## Model",
+        "",
+        f"{model.description}. DOFs: {', '.join(model.dof_names)}.",
+        "",
+        "| parameter | nominal value |",
+        "|---|---|",
+        *[f"| {k} | {v:.10g} |" for k, v in model.nominal.items()],
+        "",
+        "Nominal matrices (SI):",
+        "",
+        _matrix_md("M [kg]", M),
+        _matrix_md("D [N s/m]", D),
+        _matrix_md("K [N/m]", K),
+        "",
+        "Growth rate σ = Re λ [1/s]; spectral abscissa = max σ; the stability boundary is σ = 0. "
+        "Growth rates below about 10 sqrt(eps) |λ| are numerically zero (defective eigenvalues at coalescence).",
+        "",
+    ]
+    if result.studies:
+        parts += ["## Eigenvalue studies", ""]
+        for s in result.studies:
+            parts.append(s.report_markdown(fig_dir, FIG_DIR))
+    parts += ["## Appendix: provenance", "", f"- source: `{result.source}`"]
+    parts += [f"- {k}: {v}" for k, v in versions().items()]
+    rev = git_revision(Path(__file__).parent)
+    parts += [f"- git revision: {rev or 'n/a'}", ""]
+    parts += ["Timings [s]:", "", *[f"- {k}: {v:.3f}" for k, v in result.timings_s.items()], ""]
+    return "\n".join(parts)
+
+
+def write_report(result: ProblemResult, out_root: Path) -> Path:
+    """Write ``out_root/NAME/`` atomically; returns the final folder."""
+    target = Path(out_root) / result.name
+    with atomic_directory(target) as tmp:
+        fig_dir = tmp / FIG_DIR
+        fig_dir.mkdir()
+        text = markdown(result, fig_dir)
+        (tmp / "report.md").write_text(text, encoding="utf-8")
+        (tmp / "summary.json").write_text(json.dumps(summary(result), indent=2, allow_nan=False), encoding="utf-8")
+    return target

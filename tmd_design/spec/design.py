@@ -1,0 +1,127 @@
+"""The YAML ``design`` section: robust (min-max) TMD design over drift and tolerances."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, field_validator, model_validator
+
+from .base import NonNegative, Positive, Range, Strict
+
+Objective = Literal["min_max_growth", "min_mass"]
+
+
+class TMDSpec(Strict):
+    """One TMD: a number fixes a ratio, a [low, high] range frees it within bounds."""
+
+    name: str = "tmd1"
+    dof: str = "y"
+    mass_ratio: Positive | Range = (0.01, 0.15)
+    tuning_ratio: Positive | Range = (0.5, 2.0)
+    damping_ratio: NonNegative | Range = (0.01, 0.30)
+
+    def bounds(self, field_name: str) -> tuple[float, float]:
+        v = getattr(self, field_name)
+        return (float(v), float(v)) if isinstance(v, (int, float)) else (float(v[0]), float(v[1]))
+
+    @model_validator(mode="after")
+    def _positive_bounds(self) -> "TMDSpec":
+        for f in ("mass_ratio", "tuning_ratio"):
+            if self.bounds(f)[0] <= 0:
+                raise ValueError(f"{f} must be > 0")
+        if self.bounds("damping_ratio")[0] < 0:
+            raise ValueError("damping_ratio must be >= 0")
+        return self
+
+
+class UncertainSpec(Strict):
+    """An uncertain parameter: ``ky_drift`` (factor r, ky = r ky_nominal) or a model parameter
+    name with an absolute range."""
+
+    parameter: str = "ky_drift"
+    range: Range
+    samples: int = Field(21, ge=1, le=401)
+    sampling: Literal["uniform", "chebyshev"] = "chebyshev"
+
+
+class TolerancesSpec(Strict):
+    """Relative manufacturing tolerances (0.02 = +-2 %). ``as_scenarios`` adds every corner of the
+    tolerance box to the optimisation scenarios; the sensitivity report always uses them."""
+
+    mass_ratio: NonNegative = 0.0
+    tuning_ratio: NonNegative = 0.02
+    damping_ratio: NonNegative = 0.20
+    as_scenarios: bool = True
+
+    def relative(self) -> dict[str, float]:
+        return {"mass_ratio": self.mass_ratio, "tuning_ratio": self.tuning_ratio, "damping_ratio": self.damping_ratio}
+
+
+class VerificationSpec(Strict):
+    """Dense LAPACK verification and the exchange loop."""
+
+    dense_points: int = Field(2001, ge=11)
+    dense_points_2d: int = Field(201, ge=11, description="per axis when there are 2+ uncertain axes")
+    exchange_tolerance_per_s: Positive = 1e-3
+    exchange_tolerance_relative: Positive = 1e-4
+    max_exchange_rounds: int = Field(8, ge=0, le=50)
+    knife_edge_threshold_per_s: Positive = 1.0
+
+
+class BaselinesSpec(Strict):
+    """Reference designs verified the same way; ``grid_resolution`` points per free variable."""
+
+    enabled: bool = True
+    grid_resolution: int = Field(21, ge=2, le=201)
+    differential_evolution: bool = True
+    de_seed: int = 0
+    de_popsize: int = Field(15, ge=4)
+    de_maxiter: int = Field(300, ge=1)
+    de_tol: NonNegative = 1e-8
+    de_atol_per_s: NonNegative = 1e-4
+
+
+class SolverSpec(Strict):
+    """IPOPT settings and the documented tie-break (see tmd_design.design.formulation)."""
+
+    regularisation: NonNegative = 1e-5
+    sigma_scale_per_s: Positive = 10.0
+    max_iter: int = Field(500, ge=1)
+    feasibility_backoff_per_s: NonNegative = 2e-3
+
+
+class DesignSpec(Strict):
+    """The ``design`` section."""
+
+    objective: Objective | tuple[Objective, ...] = "min_max_growth"
+    margin_per_s: NonNegative = 0.0
+    reference_frequency_hz: Positive = 260.0
+    tmds: tuple[TMDSpec, ...] = (TMDSpec(),)
+    uncertain: tuple[UncertainSpec, ...] = (UncertainSpec(range=(0.7, 1.3)),)
+    tolerances: TolerancesSpec = TolerancesSpec()
+    verification: VerificationSpec = VerificationSpec()
+    multistart: int = Field(4, ge=1, le=64)
+    baselines: BaselinesSpec = BaselinesSpec()
+    solver: SolverSpec = SolverSpec()
+
+    @property
+    def objectives(self) -> tuple[str, ...]:
+        return (self.objective,) if isinstance(self.objective, str) else tuple(self.objective)
+
+    @field_validator("tmds")
+    @classmethod
+    def _unique_tmds(cls, v: tuple[TMDSpec, ...]) -> tuple[TMDSpec, ...]:
+        if not v:
+            raise ValueError("at least one TMD")
+        names = [t.name for t in v]
+        if len(set(names)) != len(names):
+            raise ValueError(f"TMD names must be unique: {names}")
+        return v
+
+    @field_validator("uncertain")
+    @classmethod
+    def _unique_params(cls, v: tuple[UncertainSpec, ...]) -> tuple[UncertainSpec, ...]:
+        names = [u.parameter for u in v]
+        if len(set(names)) != len(names):
+            raise ValueError(f"uncertain parameters repeated: {names}")
+        return v

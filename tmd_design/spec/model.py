@@ -1,0 +1,87 @@
+"""The ``model`` section: which model family, its SI parameters, and any TMDs."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field, model_validator
+
+from .base import Finite, NonNegative, Positive, Strict
+
+
+class FrictionParameters(Strict):
+    """SI parameters of the 2-DOF friction oscillator (see tmd_design.models.friction_2dof)."""
+
+    m_kg: Positive
+    kx_N_per_m: NonNegative
+    ky_N_per_m: NonNegative
+    kc_N_per_m: NonNegative
+    alpha_deg: Finite = 45.0
+    dx_N_s_per_m: NonNegative = 0.0
+    dy_N_s_per_m: NonNegative = 0.0
+    mu: NonNegative = 0.0
+    kn_N_per_m: NonNegative | None = None
+
+
+class TMDSpec(Strict):
+    """One TMD on a host DOF, in SI or as ratios (mass to host mass, frequency to reference)."""
+
+    name: Annotated[str, Field(pattern=r"^[A-Za-z][A-Za-z0-9]*$")] = "tmd1"
+    dof: str = "y"
+    m_kg: Positive | None = None
+    k_N_per_m: Positive | None = None
+    d_N_s_per_m: NonNegative | None = None
+    mass_ratio: Positive | None = None
+    tuning_ratio: Positive | None = None
+    damping_ratio: NonNegative | None = None
+    reference_frequency_hz: Positive | None = None
+
+    @model_validator(mode="after")
+    def _one_parameterisation(self) -> "TMDSpec":
+        si = [self.m_kg, self.k_N_per_m, self.d_N_s_per_m]
+        ratios = [self.mass_ratio, self.tuning_ratio, self.damping_ratio]
+        if all(v is not None for v in si) and all(v is None for v in ratios):
+            return self
+        if all(v is not None for v in ratios) and all(v is None for v in si):
+            if self.reference_frequency_hz is None:
+                raise ValueError("ratios need reference_frequency_hz (the frequency tuning_ratio refers to)")
+            return self
+        raise ValueError(
+            "give either all of m_kg, k_N_per_m, d_N_s_per_m or all of mass_ratio, tuning_ratio, "
+            "damping_ratio (+ reference_frequency_hz), not a mix"
+        )
+
+
+class FrictionModelSpec(Strict):
+    family: Literal["friction_2dof"]
+    normal_force: Literal["springs", "contact"] = "springs"
+    parameters: FrictionParameters
+    tmds: list[TMDSpec] = []
+
+    @model_validator(mode="after")
+    def _contact_needs_kn(self) -> "FrictionModelSpec":
+        kn = self.parameters.kn_N_per_m
+        if self.normal_force == "contact" and kn is None:
+            raise ValueError("normal_force 'contact' needs parameters.kn_N_per_m (contact stiffness)")
+        if self.normal_force == "springs" and kn is not None:
+            raise ValueError("parameters.kn_N_per_m is only used with normal_force: contact")
+        return self
+
+
+Matrix = list[list[float]] | str
+
+
+class MatrixModelSpec(Strict):
+    """General linear model: matrices inline (lists of rows) or file names (.npy/.csv)."""
+
+    family: Literal["matrix"]
+    M: Matrix
+    D: Matrix
+    K_s: Matrix
+    K_f: Matrix
+    mu: NonNegative = 0.0
+    dof_names: list[str] | None = None
+    tmds: list[TMDSpec] = []
+
+
+ModelSpec = Annotated[FrictionModelSpec | MatrixModelSpec, Field(discriminator="family")]

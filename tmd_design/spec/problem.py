@@ -1,0 +1,72 @@
+"""The top-level problem file and the checks that need more than one field."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from pydantic import Field
+
+from .base import Strict
+from .loader import Located, ProblemError, load_located, validate_located
+from .model import ModelSpec
+from .studies import StudySpec
+from typing import Annotated
+
+
+class Problem(Strict):
+    """A problem: one model and the studies to run on it."""
+
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] | None = None
+    description: str = ""
+    model: ModelSpec
+    studies: list[StudySpec] = []
+
+
+def physics_warnings(problem: Problem) -> list[tuple[tuple, str]]:
+    """Legal but unusual input: (key path, message) pairs for stderr."""
+    out = []
+    for i, t in enumerate(problem.model.tmds):
+        if t.damping_ratio is not None and not 0.005 <= t.damping_ratio <= 0.5:
+            out.append((("model", "tmds", i, "damping_ratio"),
+                        f"TMD damping ratio {t.damping_ratio} is outside the typical range [0.005, 0.5]"))
+        if t.mass_ratio is not None and t.mass_ratio > 0.3:
+            out.append((("model", "tmds", i, "mass_ratio"), f"TMD mass ratio {t.mass_ratio} is unusually large (> 0.3)"))
+    return out
+
+
+def physics_errors(problem: Problem) -> list[tuple[tuple, str]]:
+    """Combinations that cannot describe a physical system."""
+    out = []
+    for i, t in enumerate(problem.model.tmds):
+        if t.damping_ratio is not None and t.damping_ratio >= 1.0:
+            out.append((("model", "tmds", i, "damping_ratio"),
+                        f"expected a TMD damping ratio in [0, 1) (an overdamped absorber does not tune); found {t.damping_ratio}"))
+    names = [s.name for s in problem.studies]
+    for i, s in enumerate(problem.studies):
+        if names.count(s.name) > 1:
+            out.append((("studies", i, "name"), f"study name '{s.name}' is used more than once"))
+        ranges = [(("studies", i, "range"), s.parameter, s.range)] if s.kind == "sweep" else [
+            (("studies", i, ax, "range"), getattr(s, ax).parameter, getattr(s, ax).range) for ax in ("x", "y")]
+        for path, par, (lo, hi) in ranges:
+            if par.endswith("_kg") and lo <= 0:
+                out.append((path, f"expected masses > 0 for {par}; found range [{lo}, {hi}]"))
+            elif (par.endswith(("_N_per_m", "_N_s_per_m", "_ratio")) or par in ("mu", "ky_drift")) and lo < 0:
+                out.append((path, f"expected a non-negative range for {par}; found [{lo}, {hi}]"))
+    return out
+
+
+def load_problem(path: Path | str) -> tuple[Problem, Located]:
+    """Load, validate and cross-check a problem file; raise :class:`ProblemError` on any defect."""
+    located = load_located(path)
+    problem = validate_located(Problem, located)
+    errors = physics_errors(problem)
+    if errors:
+        raise ProblemError("\n".join(f"{located.where(p)}: {_dotted(p)}: {m}" for p, m in errors))
+    return problem, located
+
+
+def _dotted(path: tuple) -> str:
+    out = ""
+    for p in path:
+        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
+    return out

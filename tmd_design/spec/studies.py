@@ -1,0 +1,51 @@
+"""Eigenvalue studies declared in YAML: ``sweep`` (root locus) and ``map`` (two parameters)."""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from .base import Finite, Range, Strict
+
+ParameterName = Annotated[str, Field(min_length=1)]
+Overrides = dict[str, Finite]
+
+
+class Overlay(Strict):
+    """A second curve on the same axes, e.g. undamped against damped."""
+
+    label: str
+    set: Overrides
+
+
+class SweepSpec(Strict):
+    kind: Literal["sweep"]
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    parameter: ParameterName
+    range: Range
+    points: Annotated[int, Field(ge=3, le=200001)] = 201
+    set: Overrides = {}
+    label: str | None = None
+    overlays: list[Overlay] = []
+    description: str = ""
+    seed_critical_values: list[Finite] | None = None
+    seed_source: str = ""
+
+
+class Axis(Strict):
+    parameter: ParameterName
+    range: Range
+    points: Annotated[int, Field(ge=3, le=2001)] = 101
+
+
+class MapSpec(Strict):
+    kind: Literal["map"]
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    x: Axis
+    y: Axis
+    set: Overrides = {}
+    description: str = ""
+
+
+StudySpec = Annotated[SweepSpec | MapSpec, Field(discriminator="kind")]

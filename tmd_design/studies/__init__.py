@@ -1,0 +1,1 @@
+"""Eigenvalue studies: sweeps (root loci, critical values), two-parameter maps, closed forms."""

@@ -1,0 +1,357 @@
+"""CasADi integrators (CVODES) for the structural models, in chunks that stop once diverged.
+
+Why these choices:
+
+* CVODES with the **Adams** (non-stiff, ``linear_multistep_method: adams``) method: the models
+  are lightly damped oscillators without stiff decaying modes, where Adams keeps phase error low at
+  large steps; BDF (the default) adds numerical damping and was about 40x less accurate at the same
+  tolerances on this problem (see benchmarks/bench_integrators.py). ``method="bdf"`` and ``"rk"``
+  stay available.
+* **Nondimensional time** tau = omega_ref t and state z = [q, q' / omega_ref]: both halves of the
+  state have the same magnitude, so one absolute tolerance (relative to the initial amplitude)
+  serves every component, and the 260 Hz model integrates like the 1 rad/s one.
+* **Chunks**: the horizon is integrated in pieces short enough that the amplitude can grow at most
+  ``chunk_growth`` times within one (from the frozen-time spectral abscissa bound); after each
+  chunk the amplitude ||z|| is compared with ``divergence_factor`` times its initial value, and the
+  run stops there. Divergence is a result (time, factor), never an overflow.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import casadi as ca
+import numpy as np
+
+from ..models import SymbolicModel
+from ..stability import spectral_abscissa
+from .scenarios import ParameterVariation, Scenario
+
+Method = Literal["adams", "bdf", "rk"]
+
+
+@dataclass(frozen=True)
+class IntegratorOptions:
+    """Accuracy and stopping rules of a time integration.
+
+    Parameters
+    ----------
+    method
+        ``"adams"`` (CVODES Adams-Moulton, default), ``"bdf"`` (CVODES BDF) or ``"rk"`` (CasADi
+        fixed-step RK4, ``rk_steps_per_sample`` steps between outputs).
+    rtol, atol_relative
+        CVODES relative tolerance and absolute tolerance as a fraction of the initial amplitude.
+    divergence_factor
+        The run is declared diverged (and stopped) when ||z|| exceeds this times ||z(0)||.
+    samples_per_period
+        Output points per period of the fastest frozen mode at t = 0 (ignored if ``output_points``).
+    output_points
+        Total number of output times (including t = 0), overriding ``samples_per_period``.
+    chunk_growth
+        Largest amplitude growth allowed within one chunk (sets the chunk length).
+    max_chunk_samples
+        Upper bound of output samples per chunk (bounds memory and integrator set-up size).
+    """
+
+    method: Method = "adams"
+    rtol: float = 1e-10
+    atol_relative: float = 1e-12
+    divergence_factor: float = 1e6
+    samples_per_period: int = 30
+    output_points: int | None = None
+    chunk_growth: float = 1e3
+    max_chunk_samples: int = 20000
+    max_num_steps: int = 200000
+    rk_steps_per_sample: int = 4
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Sampled response of one integration.
+
+    ``q``, ``v``: (N, n_dof) displacements [m] and velocities [m/s]; ``amplitude`` (N,) is the
+    scaled-state norm ||[q, q'/omega_ref]|| [m], the quantity divergence refers to. ``extra`` holds
+    additional sampled signals (e.g. the parameter histories, the coupling angle ``beta_deg``).
+    """
+
+    name: str
+    dof_names: tuple[str, ...]
+    t_s: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    amplitude: np.ndarray
+    omega_ref_rad_per_s: float
+    duration_s: float
+    divergence_factor: float
+    diverged: bool
+    divergence_time_s: float | None
+    message: str
+    wall_time_s: float
+    method: str
+    extra: Mapping[str, np.ndarray] = field(default_factory=dict)
+
+    @property
+    def amplitude0(self) -> float:
+        return float(self.amplitude[0])
+
+    @property
+    def completed(self) -> bool:
+        """True when the whole requested horizon was integrated."""
+        return bool(self.t_s[-1] >= self.duration_s * (1 - 1e-12))
+
+    def dof(self, name: str) -> np.ndarray:
+        return self.q[:, self.dof_names.index(name)]
+
+
+def _integrator(name: str, dae: dict, grid: np.ndarray, opts: IntegratorOptions, scale: float) -> ca.Function:
+    if opts.method == "rk":
+        return ca.integrator(
+            name, "rk", dae, 0.0, list(grid),
+            {"number_of_finite_elements": int(len(grid) * opts.rk_steps_per_sample)},
+        )
+    plugin_opts = {
+        "abstol": opts.atol_relative * scale,
+        "reltol": opts.rtol,
+        "linear_multistep_method": opts.method,
+        "max_num_steps": opts.max_num_steps,
+    }
+    return ca.integrator(name, "cvodes", dae, 0.0, list(grid), plugin_opts)
+
+
+def integrate_second_order(
+    name: str,
+    dof_names: Sequence[str],
+    accel: Callable[[ca.SX, ca.SX, ca.SX], ca.SX],
+    q0: np.ndarray,
+    v0: np.ndarray,
+    duration_s: float,
+    omega_ref_rad_per_s: float,
+    options: IntegratorOptions = IntegratorOptions(),
+    growth_bound_per_s: float = 0.0,
+    signals: Mapping[str, Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] | None = None,
+) -> Trajectory:
+    """Integrate q'' = accel(q, q', t) from (q0, v0) with divergence stop.
+
+    Parameters
+    ----------
+    accel
+        Builds the acceleration SX (n,) from SX q (n,), v (n,), t (scalar, seconds).
+    omega_ref_rad_per_s
+        Time scale: the solver runs in tau = omega_ref t with velocities divided by omega_ref.
+    growth_bound_per_s
+        Upper estimate of the amplitude growth rate, used only to size the chunks.
+    signals
+        Extra scalar outputs f(q, v, t) sampled on the output grid (stored in ``extra``).
+    """
+    t_start = time.perf_counter()
+    n = len(dof_names)
+    w = float(omega_ref_rad_per_s)
+    q0 = np.asarray(q0, dtype=float).reshape(n)
+    v0 = np.asarray(v0, dtype=float).reshape(n)
+    z0 = np.concatenate([q0, v0 / w])
+    a0 = float(np.linalg.norm(z0))
+
+    if options.output_points is not None:
+        n_out = int(options.output_points)
+    else:
+        n_out = int(math.ceil(duration_s * w / (2 * math.pi) * options.samples_per_period)) + 1
+    n_out = max(n_out, 2)
+    t_grid = np.linspace(0.0, duration_s, n_out)
+    dt = t_grid[1] - t_grid[0]
+
+    z = ca.SX.sym("z", 2 * n)
+    s = ca.SX.sym("s")  # tau since chunk start
+    tau0 = ca.SX.sym("tau0")
+    t_sym = (tau0 + s) / w
+    qs, vs = z[:n], z[n:] * w
+    acc = accel(qs, vs, t_sym)
+    ode = ca.vertcat(z[n:], acc / w**2)
+    dae = {"x": z, "t": s, "p": tau0, "ode": ode}
+
+    sig_fns = {}
+    for key, fn in (signals or {}).items():
+        tt = ca.SX.sym("tt")
+        sig_fns[key] = ca.Function(key, [z, tt], [fn(z[:n], z[n:] * w, tt)])
+
+    if a0 == 0.0:
+        zs = np.zeros((n_out, 2 * n))
+        return _finish(name, dof_names, t_grid, zs, w, duration_s, options, False, None,
+                       "zero initial state: the response is identically zero", t_start, sig_fns)
+
+    if growth_bound_per_s > 0:
+        chunk_s = math.log(options.chunk_growth) / growth_bound_per_s
+    else:
+        chunk_s = duration_s
+    chunk_n = int(min(max(1, round(chunk_s / dt)), options.max_chunk_samples, n_out - 1))
+
+    cache: dict[int, ca.Function] = {}
+    rows = [z0]
+    k = 0  # index of the last computed sample
+    limit = options.divergence_factor * a0
+    diverged, t_div, message = False, None, "completed"
+    while k < n_out - 1:
+        m = min(chunk_n, n_out - 1 - k)
+        if m not in cache:
+            cache[m] = _integrator(f"chunk{m}", dae, dt * w * np.arange(1, m + 1), options, a0)
+        try:
+            res = cache[m](x0=rows[-1], p=t_grid[k] * w)
+        except RuntimeError as exc:
+            message = f"integrator failed at t = {t_grid[k]:.6g} s: {str(exc).splitlines()[0][:200]}"
+            break
+        block = np.array(res["xf"]).T
+        norms = np.linalg.norm(block, axis=1)
+        over = np.nonzero(~(norms <= limit))[0]  # NaN counts as over
+        if over.size:
+            j = int(over[0])
+            rows.extend(block[: j + 1])
+            a_prev = float(np.linalg.norm(rows[-2]))
+            a_next = float(norms[j])
+            t_prev, t_next = t_grid[k + j], t_grid[k + j + 1]
+            if np.isfinite(a_next) and a_next > a_prev > 0:
+                frac = (math.log(limit) - math.log(a_prev)) / (math.log(a_next) - math.log(a_prev))
+                t_div = float(t_prev + min(max(frac, 0.0), 1.0) * (t_next - t_prev))
+            else:
+                t_div = float(t_next)
+            diverged = True
+            message = f"diverged: amplitude passed {options.divergence_factor:g} x initial at t = {t_div:.6g} s"
+            k += j + 1
+            break
+        rows.extend(block)
+        k += m
+    zs = np.array(rows)
+    return _finish(name, dof_names, t_grid[: len(zs)], zs, w, duration_s, options, diverged, t_div,
+                   message, t_start, sig_fns)
+
+
+def _finish(name, dof_names, t, zs, w, duration_s, options, diverged, t_div, message, t_start, sig_fns):
+    n = len(dof_names)
+    extra = {}
+    for key, f in sig_fns.items():
+        extra[key] = np.array(f.map(len(t))(zs.T, t.reshape(1, -1))).ravel()
+    return Trajectory(
+        name=name,
+        dof_names=tuple(dof_names),
+        t_s=t,
+        q=zs[:, :n].copy(),
+        v=zs[:, n:] * w,
+        amplitude=np.linalg.norm(zs, axis=1),
+        omega_ref_rad_per_s=w,
+        duration_s=float(duration_s),
+        divergence_factor=float(options.divergence_factor),
+        diverged=diverged,
+        divergence_time_s=t_div,
+        message=message,
+        wall_time_s=time.perf_counter() - t_start,
+        method=options.method,
+        extra=extra,
+    )
+
+
+def parameter_expressions(
+    model: SymbolicModel,
+    t: ca.SX,
+    values: Mapping[str, float] | None = None,
+    variations: Sequence[ParameterVariation] = (),
+) -> ca.SX:
+    """The model's parameter vector as an SX expression of ``t`` (numeric except the variations)."""
+    base = model.parameter_vector(values)
+    entries: list = [float(x) for x in base]
+    for var in variations:
+        i = model.index(var.parameter)
+        entries[i] = var.sx(t, entries[i])
+    return ca.vertcat(*entries)
+
+
+def parameter_history(
+    model: SymbolicModel,
+    times: np.ndarray,
+    values: Mapping[str, float] | None = None,
+    variations: Sequence[ParameterVariation] = (),
+) -> np.ndarray:
+    """(N, n_p) numeric parameter vectors at ``times``."""
+    t = ca.SX.sym("t")
+    f = ca.Function("p_of_t", [t], [parameter_expressions(model, t, values, variations)])
+    times = np.atleast_1d(np.asarray(times, dtype=float))
+    return np.array(f.map(times.size)(times.reshape(1, -1))).T
+
+
+def frozen_abscissa(
+    model: SymbolicModel,
+    times: np.ndarray,
+    values: Mapping[str, float] | None = None,
+    variations: Sequence[ParameterVariation] = (),
+) -> np.ndarray:
+    """Frozen-time spectral abscissa max Re lambda(A(p(t))) [1/s] at each of ``times``."""
+    P = parameter_history(model, times, values, variations)
+    return np.atleast_1d(spectral_abscissa(model.state_matrices(P)))
+
+
+def reference_frequency(model: SymbolicModel, values: Mapping[str, float] | None = None) -> float:
+    """Largest |lambda| [rad/s] of the nominal state matrix (the time scale), 1 if all vanish."""
+    A = np.array(model.state_function(model.parameter_vector(values)))
+    w = float(np.abs(np.linalg.eigvals(A)).max())
+    return w if w > 0 else 1.0
+
+
+def initial_state(dof_names: Sequence[str], displacement: Mapping[str, float], velocity: Mapping[str, float]):
+    """(q0, v0) arrays from DOF-name mappings; unknown DOF names raise with the known ones."""
+    for key in list(displacement) + list(velocity):
+        if key not in dof_names:
+            raise KeyError(f"initial state names DOF {key!r}; DOFs: {', '.join(dof_names)}")
+    q0 = np.array([float(displacement.get(d, 0.0)) for d in dof_names])
+    v0 = np.array([float(velocity.get(d, 0.0)) for d in dof_names])
+    return q0, v0
+
+
+def simulate(
+    model: SymbolicModel,
+    scenario: Scenario,
+    options: IntegratorOptions = IntegratorOptions(),
+    values: Mapping[str, float] | None = None,
+    name: str | None = None,
+    abscissa_points: int = 2001,
+) -> tuple[Trajectory, np.ndarray, np.ndarray]:
+    """Integrate the linear model M q'' + D q' + K q = 0 with the scenario's parameter histories.
+
+    Parameters
+    ----------
+    model
+        Any :class:`SymbolicModel` (host or host + TMDs).
+    scenario
+        Duration, parameter overrides, variations and initial state.
+    values
+        Further overrides (applied under the scenario's ``parameters``), e.g. the TMD design.
+
+    Returns
+    -------
+    trajectory, t_abscissa_s, frozen_abscissa_per_s
+        The response and the frozen-time spectral abscissa along the scenario.
+    """
+    vals = {**(values or {}), **scenario.parameters}
+    q0, v0 = initial_state(model.dof_names, scenario.initial_displacement_m, scenario.initial_velocity_m_per_s)
+    t_abs = np.linspace(0.0, scenario.duration_s, abscissa_points)
+    sig = frozen_abscissa(model, t_abs, vals, scenario.variations)
+    bound = float(max(np.max(sig), 0.0)) * 1.2 + 1e-12
+
+    def accel(q, v, t):
+        M, D, K = model.matrices_function(parameter_expressions(model, t, vals, scenario.variations))
+        rhs = -(ca.mtimes(D, v) + ca.mtimes(K, q))
+        if M.is_constant():
+            Minv = np.linalg.inv(np.array(ca.DM(M)))
+            return ca.mtimes(ca.DM(Minv), rhs)
+        return ca.solve(M, rhs)
+
+    signals = {
+        f"{var.parameter}": (lambda q, v, t, var=var: parameter_expressions(model, t, vals, (var,))[model.index(var.parameter)])
+        for var in scenario.variations
+    }
+    w = reference_frequency(model, vals)
+    traj = integrate_second_order(
+        name or f"{scenario.name}:{model.name}", model.dof_names, accel, q0, v0, scenario.duration_s, w,
+        options, bound, signals,
+    )
+    return traj, t_abs, sig

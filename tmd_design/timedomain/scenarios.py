@@ -1,0 +1,176 @@
+"""Time-varying parameter scenarios: user expressions of t and the seed's three drift presets.
+
+A :class:`ParameterVariation` makes one model parameter a function of time, either as a factor on
+its nominal value (``kind="factor"``: p(t) = r(t) * p_nominal, the drift convention r on ky) or
+as an absolute value (``kind="absolute"``: p(t) = expression, e.g. the seed's
+ky(t) = 25 + 5 sin(2 pi t) N/m). Expressions are strings parsed by
+:func:`tmd_design.timedomain.expressions.parse_expression`.
+
+Seed robustness presets (drift factor r(t) on the stiffness ky, 1 Hz, 4 s; the seed text gives
+the progressive range [0.95, 1.05] -> [0.7, 1.3] over 4 s, i.e. amplitude 0.05 -> 0.30, and says
+the progressive-regressive disturbance "subsides after t = 3 s"; the other numbers are ours):
+
+* ``constant_sinusoidal``: r = 1 + a sin(2 pi f t), a = 0.30;
+* ``progressive``: a(t) = a0 + (a1 - a0) min(t / T_ramp, 1), a0 = 0.05, a1 = 0.30, T_ramp = 4 s;
+* ``progressive_regressive``: a(t) rises linearly a0 -> a_peak until t_peak = 2 s and falls back to
+  a0 at t_end = 4 s (triangle), then stays a0.
+"""
+
+from __future__ import annotations
+
+import inspect
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Literal
+
+import casadi as ca
+
+from .expressions import parse_expression
+
+Kind = Literal["factor", "absolute"]
+
+
+@dataclass(frozen=True)
+class ParameterVariation:
+    """One parameter as a function of time.
+
+    Parameters
+    ----------
+    parameter
+        Model parameter name, e.g. ``"ky_N_per_m"``.
+    expression
+        Expression string of ``t`` [s].
+    kind
+        ``"factor"`` (multiplies the nominal value) or ``"absolute"`` (SI value).
+    label
+        Short description for plots and reports.
+    """
+
+    parameter: str
+    expression: str
+    kind: Kind = "factor"
+    label: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind not in ("factor", "absolute"):
+            raise ValueError(f"kind must be 'factor' or 'absolute', got {self.kind!r}")
+        parse_expression(self.expression, ca.SX.sym("t"))  # fail early with the parser's message
+
+    def sx(self, t: ca.SX, nominal: ca.SX | float) -> ca.SX:
+        """The parameter's SI value as an SX expression of ``t``."""
+        e = parse_expression(self.expression, t)
+        return e * nominal if self.kind == "factor" else e
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """What to integrate: duration, fixed parameter overrides, variations, initial state.
+
+    ``initial_displacement_m`` / ``initial_velocity_m_per_s`` map DOF names to values (missing
+    DOFs start at rest at 0).
+    """
+
+    name: str
+    duration_s: float
+    variations: tuple[ParameterVariation, ...] = ()
+    parameters: Mapping[str, float] = field(default_factory=dict)
+    initial_displacement_m: Mapping[str, float] = field(default_factory=lambda: {"y": 1e-3})
+    initial_velocity_m_per_s: Mapping[str, float] = field(default_factory=dict)
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.duration_s > 0:
+            raise ValueError(f"duration_s must be > 0, got {self.duration_s}")
+        object.__setattr__(self, "variations", tuple(self.variations))
+        object.__setattr__(self, "parameters", dict(self.parameters))
+        object.__setattr__(self, "initial_displacement_m", dict(self.initial_displacement_m))
+        object.__setattr__(self, "initial_velocity_m_per_s", dict(self.initial_velocity_m_per_s))
+
+    def with_parameters(self, values: Mapping[str, float]) -> "Scenario":
+        return Scenario(
+            self.name, self.duration_s, self.variations, {**self.parameters, **values},
+            self.initial_displacement_m, self.initial_velocity_m_per_s, self.description,
+        )
+
+
+def _f(x: float) -> str:
+    return repr(float(x))
+
+
+def constant_sinusoidal(amplitude: float = 0.30, frequency_hz: float = 1.0) -> str:
+    """r(t) = 1 + a sin(2 pi f t)."""
+    return f"1 + {_f(amplitude)}*sin(2*pi*{_f(frequency_hz)}*t)"
+
+
+def progressive(
+    amplitude_start: float = 0.05, amplitude_end: float = 0.30, ramp_s: float = 4.0, frequency_hz: float = 1.0
+) -> str:
+    """r(t) = 1 + a(t) sin(2 pi f t), a growing linearly from a0 to a1 over ``ramp_s``."""
+    a = f"({_f(amplitude_start)} + {_f(amplitude_end - amplitude_start)}*min(t/{_f(ramp_s)}, 1))"
+    return f"1 + {a}*sin(2*pi*{_f(frequency_hz)}*t)"
+
+
+def progressive_regressive(
+    amplitude_start: float = 0.05,
+    amplitude_peak: float = 0.30,
+    peak_s: float = 2.0,
+    end_s: float = 4.0,
+    frequency_hz: float = 1.0,
+) -> str:
+    """r(t) = 1 + a(t) sin(2 pi f t), a rising a0 -> a_peak until ``peak_s``, back to a0 at ``end_s``."""
+    if not 0 < peak_s < end_s:
+        raise ValueError(f"need 0 < peak_s < end_s, got {peak_s}, {end_s}")
+    tri = f"max(0, min(t/{_f(peak_s)}, ({_f(end_s)} - t)/{_f(end_s - peak_s)}))"
+    a = f"({_f(amplitude_start)} + {_f(amplitude_peak - amplitude_start)}*{tri})"
+    return f"1 + {a}*sin(2*pi*{_f(frequency_hz)}*t)"
+
+
+PRESETS = {
+    "constant_sinusoidal": constant_sinusoidal,
+    "progressive": progressive,
+    "progressive_regressive": progressive_regressive,
+}
+PRESET_DURATION_S = 4.0
+
+
+def preset_expression(name: str, **options: float) -> str:
+    """Expression string of a named preset; unknown names or options raise with the valid ones."""
+    if name not in PRESETS:
+        raise KeyError(f"unknown preset {name!r}; known: {', '.join(PRESETS)}")
+    fn = PRESETS[name]
+    allowed = set(inspect.signature(fn).parameters)
+    bad = set(options) - allowed
+    if bad:
+        raise KeyError(f"preset {name!r} has no option(s) {sorted(bad)}; options: {sorted(allowed)}")
+    return fn(**{k: float(v) for k, v in options.items()})
+
+
+def preset_options(name: str) -> dict[str, float]:
+    """The documented default options of a preset."""
+    return {k: p.default for k, p in inspect.signature(PRESETS[name]).parameters.items()}
+
+
+def seed_robustness_scenarios(
+    parameter: str = "ky_N_per_m",
+    duration_s: float = PRESET_DURATION_S,
+    initial_displacement_m: Mapping[str, float] | None = None,
+    **options: float,
+) -> tuple[Scenario, ...]:
+    """The seed's three TMD robustness scenarios as factor variations of ``parameter``.
+
+    ``options`` (e.g. ``frequency_hz``) go to every preset that accepts them.
+    """
+    out = []
+    for name, fn in PRESETS.items():
+        allowed = set(inspect.signature(fn).parameters)
+        expr = preset_expression(name, **{k: v for k, v in options.items() if k in allowed})
+        out.append(
+            Scenario(
+                name=name,
+                duration_s=duration_s,
+                variations=(ParameterVariation(parameter, expr, "factor", f"r(t) = {expr}"),),
+                initial_displacement_m=dict(initial_displacement_m or {"y": 1e-3}),
+                description=f"seed robustness preset '{name}' on {parameter}",
+            )
+        )
+    return tuple(out)
