@@ -1,0 +1,158 @@
+"""Reference designs, each verified exactly like the optimum (same scenarios, same dense grid).
+
+* ``no_tmd``: the bare host.
+* ``seed_tmd``: the seed study's recommendation, 5 % mass, 10 % damping, tuned to omega_ref.
+* ``den_hartog``: classical tuning at the optimum's mass ratio mu_m: tuning 1 / (1 + mu_m),
+  damping sqrt(3 mu_m / (8 (1 + mu_m)^3)) (Den Hartog, Mechanical Vibrations, 1956).
+* ``grid``: brute force over the design box (the seed's method), ``resolution`` points per free
+  variable, LAPACK worst case over the optimisation scenarios, best point then dense-verified.
+* ``differential_evolution``: scipy's global optimiser on the same LAPACK worst-case objective
+  (population evaluated in one batch, ``vectorized=True``), fixed seed, no gradient polish.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.optimize import differential_evolution
+
+from ..models import SymbolicModel
+from .result import BaselineResult
+from .scenarios import ScenarioSet, UncertainAxis, scenario_product, tolerance_corners
+from .space import DesignSpace, TMDBounds
+from .verify import Evaluator, host_growth, verify_design
+
+
+def _from_verification(name, ev, x, scen, axes, corners, counts, t0, settings) -> BaselineResult:
+    v = verify_design(ev, x, scen, axes, corners, counts)
+    return BaselineResult(
+        name=name,
+        x=np.asarray(x, dtype=float),
+        variables=ev.space.describe(x),
+        worst_case_growth_rate=v.worst_case_growth_rate,
+        worst_case_at=v.worst_case_at,
+        time_s=time.perf_counter() - t0,
+        settings=settings,
+        space=ev.space,
+    )
+
+
+def no_tmd(host: SymbolicModel, scen: ScenarioSet, axes: Sequence[UncertainAxis], counts: Sequence[int]) -> BaselineResult:
+    """The bare host over the scenarios' uncertain values and the dense grid."""
+    t0 = time.perf_counter()
+    dense = scenario_product(host, axes, np.ones((1, 0)), counts=counts, sampling="uniform")
+    g = np.concatenate([host_growth(host, scen), host_growth(host, dense)])
+    i = int(np.argmax(g))
+    at = scen.where(i) if i < len(scen) else dense.where(i - len(scen))
+    return BaselineResult("no_tmd", None, [], float(g[i]), at, time.perf_counter() - t0, {})
+
+
+def single_tmd_space(space: DesignSpace, x: Sequence[float]) -> DesignSpace:
+    """A one-TMD space on the first TMD's DOF fixed at ratios ``x`` (for seed / Den Hartog)."""
+    t = space.tmds[0]
+    m, tr, z = (float(v) for v in x)
+    return DesignSpace(
+        (TMDBounds(t.name, t.dof, (m, m), (tr, tr), (z, z)),), space.host_mass_kg[:1], space.omega_ref_rad_per_s
+    )
+
+
+def fixed_tmd(
+    name: str,
+    host: SymbolicModel,
+    space: DesignSpace,
+    x: Sequence[float],
+    axes: Sequence[UncertainAxis],
+    tolerances: dict[str, float] | None,
+    counts: Sequence[int],
+    settings: dict | None = None,
+) -> BaselineResult:
+    """One TMD with fixed ratios x = (mass, tuning, damping), verified with the same axes."""
+    t0 = time.perf_counter()
+    sp = single_tmd_space(space, x)
+    ev = Evaluator(host, sp)
+    corners = tolerance_corners(tolerances or {}, 1)
+    scen = scenario_product(host, axes, corners)
+    return _from_verification(name, ev, np.asarray(x, float), scen, axes, corners, counts, t0, settings or {})
+
+
+def seed_tmd(host, space, axes, tolerances, counts) -> BaselineResult:
+    return fixed_tmd("seed_tmd", host, space, (0.05, 1.0, 0.10), axes, tolerances, counts,
+                     {"mass_ratio": 0.05, "tuning_ratio": 1.0, "damping_ratio": 0.10})
+
+
+def den_hartog_ratios(mass_ratio: float) -> tuple[float, float, float]:
+    """(mass, tuning, damping) of Den Hartog's classical fixed-point tuning."""
+    mu = float(mass_ratio)
+    return mu, 1.0 / (1.0 + mu), float(np.sqrt(3.0 * mu / (8.0 * (1.0 + mu) ** 3)))
+
+
+def den_hartog(host, space, mass_ratio, axes, tolerances, counts) -> BaselineResult:
+    x = den_hartog_ratios(mass_ratio)
+    return fixed_tmd("den_hartog", host, space, x, axes, tolerances, counts, {"mass_ratio": float(mass_ratio)})
+
+
+def _score(ev: Evaluator, worst: np.ndarray, X: np.ndarray, objective: str, margin_per_s: float) -> np.ndarray:
+    """Scalar to minimise: worst case, or (min_mass) mass with an exact-penalty on infeasibility."""
+    if objective == "min_max_growth":
+        return worst
+    mass = X[:, ev.space.kind_index("mass_ratio")].sum(axis=1) / ev.space.upper[ev.space.kind_index("mass_ratio")].sum()
+    return mass + np.maximum(worst + margin_per_s, 0.0)  # 1 per 1/s of violation: dominates any mass gain
+
+
+def grid(
+    ev: Evaluator,
+    scen: ScenarioSet,
+    axes: Sequence[UncertainAxis],
+    corners: np.ndarray,
+    counts: Sequence[int],
+    resolution: int,
+    objective: str = "min_max_growth",
+    margin_per_s: float = 0.0,
+) -> BaselineResult:
+    """Brute-force grid over the free variables (``resolution`` points each, uniform)."""
+    t0 = time.perf_counter()
+    sp = ev.space
+    axes_x = [np.linspace(lo, hi, resolution) for lo, hi in zip(sp.lower[sp.free], sp.upper[sp.free])]
+    mesh = np.stack(np.meshgrid(*axes_x, indexing="ij"), axis=-1).reshape(-1, len(axes_x))
+    X = sp.expand(mesh)
+    worst = ev.worst(X, scen)
+    best = int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
+    name = "grid" if resolution is None else f"grid_{resolution}"
+    return _from_verification(name, ev, X[best], scen, axes, corners, counts, t0,
+                              {"resolution": int(resolution), "points": int(X.shape[0]), "scenarios": len(scen)})
+
+
+def de(
+    ev: Evaluator,
+    scen: ScenarioSet,
+    axes: Sequence[UncertainAxis],
+    corners: np.ndarray,
+    counts: Sequence[int],
+    objective: str = "min_max_growth",
+    margin_per_s: float = 0.0,
+    seed: int = 0,
+    popsize: int = 15,
+    maxiter: int = 300,
+    tol: float = 1e-8,
+    atol_per_s: float = 1e-4,
+) -> BaselineResult:
+    """scipy differential_evolution (best1bin, deferred updating, vectorized, no polish)."""
+    t0 = time.perf_counter()
+    sp = ev.space
+    bounds = list(zip(sp.lower[sp.free], sp.upper[sp.free]))
+
+    def fun(U: np.ndarray) -> np.ndarray:
+        X = sp.expand(np.atleast_2d(U.T))
+        return _score(ev, ev.worst(X, scen), X, objective, margin_per_s)
+
+    res = differential_evolution(
+        fun, bounds, seed=seed, popsize=popsize, maxiter=maxiter, tol=tol, atol=atol_per_s,
+        polish=False, vectorized=True, updating="deferred",
+    )
+    x = sp.expand(res.x)
+    settings = {"seed": seed, "popsize": popsize, "maxiter": maxiter, "tol": tol, "atol": atol_per_s,
+                "strategy": "best1bin", "polish": False, "nfev": int(res.nfev), "nit": int(res.nit),
+                "message": str(res.message), "scenarios": len(scen)}
+    return _from_verification("differential_evolution", ev, x, scen, axes, corners, counts, t0, settings)
