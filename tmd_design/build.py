@@ -70,3 +70,22 @@ def attach(host, tmds: list[TMDSpec], drift_target: str) -> ParameterSpace:
 def build_space(spec, base_dir: Path) -> ParameterSpace:
     host, drift_target = build_host(spec, base_dir)
     return attach(host, list(spec.tmds), drift_target)
+
+
+def tmd_attachments(space: ParameterSpace) -> list[TMDAttachment]:
+    """The TMDs of a space as SI attachments at their nominal values."""
+    from .models import tmd_parameter_names
+
+    out = []
+    for ref in space.tmds:
+        m, k, d = (space.model.nominal[n] for n in tmd_parameter_names(ref.name))
+        out.append(TMDAttachment(ref.name, ref.dof, m, k, d))
+    return out
+
+
+def host_values(space: ParameterSpace) -> dict[str, float]:
+    """Nominal SI values of the host's own parameters (TMD parameters left out)."""
+    from .models import tmd_parameter_names
+
+    tmd_names = {n for ref in space.tmds for n in tmd_parameter_names(ref.name)}
+    return {k: v for k, v in space.model.nominal.items() if k not in tmd_names}

@@ -27,8 +27,8 @@ Method, in order:
    density at that frequency, Whittle), so that coloured noise or a local misfit widen it.
 5. **Dominant growing mode**: among oscillatory modes (0 < f < band) with growth rate > 0 and an
    energy at least ``min_energy_fraction`` of the most energetic mode, the one with the largest
-   energy in the window. With no growing mode, the most energetic one is returned with
-   ``growing = False``.
+   energy in the window. With no growing mode, the least-damped of the energetic ones is returned
+   with ``growing = False``.
 
 Amplitudes and the fitted curve are finally computed by linear least squares on the original
 (undecimated) samples with the refined poles. I/O (:func:`load_signal`) and plotting
@@ -285,10 +285,9 @@ def _load_wav(
     data = np.asarray(data)
     if np.issubdtype(data.dtype, np.integer):
         info = np.iinfo(data.dtype)
-        # Unsigned 8-bit WAV is offset binary; scale every integer format to a full scale of 1.
-        data = (data.astype(float) - (info.max + 1) / 2 if info.min == 0 else data.astype(float)) / (
-            (info.max + 1) / (2 if info.min == 0 else 1)
-        )
+        # Scale to a full scale of 1; unsigned (8-bit) WAV is offset binary around mid-scale.
+        half = (int(info.max) + 1) // 2 if info.min == 0 else int(info.max) + 1
+        data = (data.astype(float) - (half if info.min == 0 else 0)) / half
     data = data.astype(float).reshape(data.shape[0], -1)
     names = [str(i) for i in range(data.shape[1])]
     col = _pick_channel(path, names, channel)
@@ -319,7 +318,7 @@ def uniform_sample_interval(t: np.ndarray, source: str = "signal") -> float:
     worst = int(np.argmax(np.abs(steps - dt)))
     if abs(steps[worst] - dt) > 1e-2 * dt:
         raise SignalError(
-            f"{source}: non-uniform time column (step {steps[worst]:.6g} s at row {worst + 1} vs mean "
+            f"{source}: non-uniform time column (step {steps[worst]:.6g} s after sample {worst} vs mean "
             f"{dt:.6g} s); resample to a uniform grid first"
         )
     return float(dt)
@@ -390,7 +389,7 @@ def identify_signal(
         Number of complex exponentials in the pencil (2 per oscillatory mode, 1 for the offset);
         default chosen from the singular values, at most ``max_order``.
     min_energy_fraction
-        A growing mode must carry at least this fraction of the largest modal energy to be dominant.
+        A mode must carry at least this fraction of the largest modal energy to be dominant.
     source, channel
         Names used in messages and in the result.
 
@@ -453,8 +452,12 @@ def identify_signal(
 
     significant = energy >= min_energy_fraction * energy.max()
     growing = significant & (osc.real > 0)
-    pool = np.flatnonzero(growing) if growing.any() else np.flatnonzero(significant)
-    d = int(pool[np.argmax(energy[pool])])
+    if growing.any():
+        pool = np.flatnonzero(growing)
+        d = int(pool[np.argmax(energy[pool])])
+    else:  # the least-damped energetic mode is the one closest to instability
+        pool = np.flatnonzero(significant)
+        d = int(pool[np.argmax(osc.real[pool])])
 
     # Coloured noise: scale the white-noise covariance by the residual density near f_d.
     f_d = osc[d].imag / (2 * np.pi)
@@ -512,7 +515,7 @@ def _analysis_band(x: np.ndarray, fs: float, max_frequency_hz: float | None, sou
     f = np.fft.rfftfreq(n, 1 / fs)
     spec[f < 4 * fs / n] = 0.0  # ignore drift / the first resolution cells
     if not np.any(spec > 0):
-        raise SignalError(f"{source}: the signal has no spectral content above the first bins")
+        raise SignalError(f"{source}: no oscillation to identify (spectrum is zero above the lowest bins)")
     f_peak = f[int(np.argmax(spec))]
     return float(min(max(3.0 * f_peak, 20 * fs / n), 0.8 * nyq))
 
@@ -546,15 +549,20 @@ def _matrix_pencil(y: np.ndarray, fs: float, model_order: int | None, max_order:
     # the final accuracy and the SVD cost grows as N L^2.
     L = max(4, min(n // 3, 160))
     H = linalg.hankel(y[: n - L], y[n - L - 1 :])
-    _, s, Vh = linalg.svd(H, full_matrices=False, lapack_driver="gesdd")
+    # Right singular vectors and squared singular values from the (L+1)^2 Gram matrix: its eigh is
+    # several times cheaper than the SVD of the tall Hankel matrix and far less sensitive to BLAS
+    # thread contention; squaring the conditioning only matters for components below
+    # 1e-7 of the largest, which are under any realistic noise floor (the refinement, not the
+    # pencil, sets the final accuracy).
+    s2, W = linalg.eigh(H.T @ H)
+    s2, W = np.clip(s2[::-1], 0.0, None), W[:, ::-1]
     if model_order is None:
-        s2 = s**2
         thresh = np.median(s2) / math.log(2) * (math.log(s2.size) + 3.0)
         order = int(np.count_nonzero(s2 > thresh))
         order = max(1, min(order, max_order))
     else:
-        order = int(min(model_order, s.size - 1))
-    V = Vh[:order].T  # (L+1, order), spans the row space: vectors (1, z, ..., z^L)
+        order = int(min(model_order, s2.size - 1))
+    V = W[:, :order]  # (L+1, order), spans the row space: vectors (1, z, ..., z^L)
     Phi, *_ = linalg.lstsq(V[:-1], V[1:])
     z = linalg.eigvals(Phi)
     z = z[np.abs(z) > 1e-12]
@@ -565,8 +573,9 @@ def _split_poles(lam: np.ndarray, fs: float, f_max: float, duration: float):
     """Oscillatory poles (upper half, 0 < f < band edge) and real non-offset poles."""
     f = lam.imag / (2 * np.pi)
     df = 1.0 / max(duration, 1e-12)
-    # A component that grows or decays by more than e^40 over the window is not identifiable.
-    keep = np.abs(lam.real) * duration < 40.0
+    # A component growing by more than e^40 over the window is not identifiable (and overflows the
+    # basis); one decaying by more than e^-1/2 per sample is a spike, not a mode.
+    keep = (lam.real * duration < 40.0) & (lam.real > -0.5 * fs)
     osc = lam[keep & (f > 0.25 * df) & (f < min(f_max * 1.25, 0.95 * fs / 2))]
     real = lam[keep & (np.abs(f) < 1e-9 * fs)].real
     # The pole nearest z = 1 is the offset, which the refinement models as an exact constant.
@@ -685,7 +694,7 @@ def plot_identification(mode: IdentifiedMode, path: str | pathlib.Path) -> pathl
     ax.plot(t, mode.offset + env, color="C3", lw=1.4, label="offset +/- dominant envelope")
     ax.plot(t, mode.offset - env, color="C3", lw=1.4)
     ax.set_xlabel("time [s]")
-    ax.set_ylabel(f"{mode.channel or 'signal'}")
+    ax.set_ylabel(f"channel {mode.channel}" if mode.channel else "signal")
     ax.set_title(f"f = {mode.frequency_hz:.2f} Hz, sigma = {mode.growth_rate:+.2f} 1/s")
     ax.legend(fontsize=8, loc="upper left")
 

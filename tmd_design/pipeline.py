@@ -1,13 +1,15 @@
-"""The one-way pipeline: problem -> model -> studies -> results (pure computation, no files)."""
+"""The one-way pipeline: problem -> model -> (identify -> calibrate) -> studies -> design ->
+certificates -> time domain -> results. Pure computation; writing is :mod:`tmd_design.report`."""
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Protocol
 
-from .build import build_space
+from .build import attach, build_host, host_values, tmd_attachments
 from .parameters import ParameterSpace
 from .progress import RunOptions, status
 from .spec.loader import Located, ProblemError
@@ -33,6 +35,7 @@ class ProblemResult:
     source: str
     space: ParameterSpace = field(repr=False)
     studies: tuple[Any, ...] = ()
+    sections: tuple[tuple[str, str, Any], ...] = ()  # (summary key, report heading, result)
     status: str = "ok"
     messages: tuple[str, ...] = ()
     timings_s: dict = field(default_factory=dict)
@@ -40,6 +43,9 @@ class ProblemResult:
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    def section(self, key: str) -> Any | None:
+        return next((r for k, _, r in self.sections if k == key), None)
 
 
 def check_names(problem: Problem, space: ParameterSpace, located: Located) -> None:
@@ -60,20 +66,87 @@ def check_names(problem: Problem, space: ParameterSpace, located: Located) -> No
         raise ProblemError("\n".join(errors))
 
 
+class _Run:
+    """Mutable bookkeeping of one run; only the frozen :class:`ProblemResult` leaves it."""
+
+    def __init__(self, name: str, options: RunOptions):
+        self.name, self.options = name, options
+        self.sections: list[tuple[str, str, Any]] = []
+        self.messages: list[str] = []
+        self.timings: dict[str, float] = {}
+        self.failed = False
+
+    def step(self, key: str, heading: str, fn, *args):
+        status(f"[{self.name}] {heading or key}", self.options)
+        t = time.perf_counter()
+        result = fn(*args)
+        self.timings[key] = time.perf_counter() - t
+        if heading:
+            self.sections.append((key, heading, result))
+        return result
+
+    def fail(self, message: str) -> None:
+        self.failed = True
+        self.messages.append(message)
+
+
+def _identify(problem: Problem, base_dir: Path):
+    from .identify import SignalError, identify_source
+
+    source = problem.calibration.target.signal_source()
+    try:
+        return identify_source(source, base_dir)
+    except SignalError as exc:
+        raise ProblemError(f"calibration.target.signal: {exc}") from None
+
+
 def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) -> ProblemResult:
-    """Build the model and run every study of ``problem``."""
+    """Build the model and run every section of ``problem`` in pipeline order."""
     name = problem.name or Path(located.source).stem
     base_dir = Path(located.source).resolve().parent
-    timings: dict[str, float] = {}
+    r = _Run(name, options)
     t0 = time.perf_counter()
-    space = build_space(problem.model, base_dir)
+    host, drift_target = build_host(problem.model, base_dir)
+    space = attach(host, list(problem.model.tmds), drift_target)
     check_names(problem, space, located)
-    timings["build_model"] = time.perf_counter() - t0
-    results = []
-    for spec in problem.studies:
-        status(f"[{name}] {spec.kind} {spec.name}", options)
-        t = time.perf_counter()
-        results.append(run_sweep(space, spec) if spec.kind == "sweep" else run_map(space, spec, options))
-        timings[f"study:{spec.name}"] = time.perf_counter() - t
-    return ProblemResult(name=name, problem=problem, source=located.source, space=space,
-                         studies=tuple(results), timings_s=timings)
+    r.timings["build_model"] = time.perf_counter() - t0
+
+    if problem.calibration is not None:
+        from .calibration import calibrate
+
+        target = (None, None)
+        if problem.calibration.target.signal is not None:
+            mode = r.step("identification", "Mode identified from the measured signal", _identify, problem, base_dir)
+            target = (mode.frequency_hz, mode.growth_rate)
+        cal = r.step("calibration", "Calibration to the measured mode", calibrate, host, problem.calibration,
+                     options, *target)
+        if not cal.ok:
+            r.fail(f"calibration {cal.status}: {cal.message}")
+        else:
+            host = dataclasses.replace(host, nominal=cal.calibrated_nominal)
+            space = attach(host, list(problem.model.tmds), drift_target)
+
+    if not r.failed:
+        studies = []
+        for spec in problem.studies:
+            fn = run_sweep if spec.kind == "sweep" else run_map
+            args = (space, spec) if spec.kind == "sweep" else (space, spec, options)
+            studies.append(r.step(f"study:{spec.name}", "", fn, *args))
+    else:
+        studies = []
+
+    if problem.nondimensional is not None and not r.failed:
+        r.step("nondimensional", "Nondimensional form and Pi groups", _nondimensional, problem, space, options, name)
+
+    return ProblemResult(name=name, problem=problem, source=located.source, space=space, studies=tuple(studies),
+                         sections=tuple(r.sections), status="failed" if r.failed else "ok",
+                         messages=tuple(r.messages), timings_s=r.timings)
+
+
+def _nondimensional(problem: Problem, space: ParameterSpace, options: RunOptions, label: str):
+    from .nondim.run import run_nondimensional
+
+    if not space.model.name.startswith("friction_2dof"):
+        raise ProblemError("nondimensional: only the friction_2dof model family has a nondimensional form")
+    family = "contact" if "contact" in space.model.name else "springs"
+    return run_nondimensional(problem.nondimensional, host_values(space), family, tmd_attachments(space), options, label)

@@ -17,8 +17,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import casadi as ca
@@ -273,13 +272,9 @@ def build_problem(
     for i, (f, v) in enumerate(zip(spec.free, variables)):
         if f.parameterisation == "stiffness_scale" and f.nominal is None:
             z = np.array([u.z_nominal for u in variables])
-            z[i] = v.to_z(1.0) if v.log else 1.0 / v.scale
-            s = frequency_matched_scale(problem, z, i)
-            variables[i] = FreeVariable(v.name, v.kind, v.lower, v.upper, s)
-            problem = CalibrationProblem(
-                host, tuple(variables), problem.target_frequency_hz, problem.target_growth_rate,
-                problem.damping, problem.max_iterations,
-            )
+            z[i] = 0.0  # ln(1): the host's own stiffnesses
+            variables[i] = replace(v, nominal=frequency_matched_scale(problem, z, i))
+            problem = replace(problem, variables=tuple(variables))
     return problem
 
 
@@ -358,10 +353,3 @@ def within_bounds(problem: CalibrationProblem, z: np.ndarray, rtol: float = 1e-9
             return False
     return True
 
-
-def free_variable_names(problem: CalibrationProblem) -> tuple[str, ...]:
-    return tuple(v.name for v in problem.variables)
-
-
-def nominal_values(problem: CalibrationProblem) -> Mapping[str, float]:
-    return {v.name: v.nominal for v in problem.variables}

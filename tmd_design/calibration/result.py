@@ -130,6 +130,7 @@ class CalibrationSolution:
     eigenvalues: np.ndarray = field(repr=False)
     matched_eigenvalue: complex
     dominant_eigenvalue: complex
+    is_dominant: bool
     relative_error_frequency: float
     relative_error_growth_rate: float
     eigen_residual: float
@@ -140,6 +141,18 @@ class CalibrationSolution:
     solve_time_s: float
     n_starts: int
     window: StabilityWindow | None
+    host_nominal: Mapping[str, float] = field(default_factory=dict, repr=False)
+
+    @property
+    def parameter_changes(self) -> dict[str, dict]:
+        """Every host parameter that differs from the host's nominal value (the shape given)."""
+        out = {}
+        for k, v in self.parameters.items():
+            v0 = self.host_nominal.get(k)
+            if v0 is None or math.isclose(v, v0, rel_tol=1e-12, abs_tol=0.0):
+                continue
+            out[k] = MovedParameter(k, float(v0), float(v)).to_summary()
+        return out
 
     @property
     def frequency_hz(self) -> float:
@@ -149,16 +162,13 @@ class CalibrationSolution:
     def growth_rate(self) -> float:
         return float(self.matched_eigenvalue.real)
 
-    @property
-    def is_dominant(self) -> bool:
-        return self.status != "not_dominant"
-
     def to_summary(self) -> dict:
         return {
             "status": self.status,
             "free": {k: _f(v) for k, v in self.free_values.items()},
             "parameters": {k: _f(v) for k, v in self.parameters.items()},
             "moved_parameters": {m.name: m.to_summary() for m in self.moved},
+            "parameter_changes": self.parameter_changes,
             "dominant_eigenvalue": {"real": _f(self.dominant_eigenvalue.real), "imag": _f(self.dominant_eigenvalue.imag)},
             "matched_eigenvalue": {"real": _f(self.matched_eigenvalue.real), "imag": _f(self.matched_eigenvalue.imag)},
             "eigenvalues": [
@@ -166,6 +176,7 @@ class CalibrationSolution:
             ],
             "frequency_hz": _f(self.frequency_hz),
             "growth_rate": _f(self.growth_rate),
+            "is_dominant": bool(self.is_dominant),
             "residuals": {
                 "relative_error_frequency": _f(self.relative_error_frequency),
                 "relative_error_growth_rate": _f(self.relative_error_growth_rate),
@@ -210,7 +221,9 @@ class CalibrationResult:
     ``status`` is ``ok`` only when the selected solution meets the target and is dominant;
     otherwise ``calibrated_nominal`` is None and ``message`` says why (``infeasible``: no start
     met the target within the bounds; ``not_dominant``: the target is matched only by a mode that
-    is not the fastest growing; ``no_branch``: no solution on the requested side).
+    is not the fastest growing; ``no_branch``: no solution on the requested side; ``target_missed``:
+    IPOPT converged but LAPACK disagrees; ``failed``: no start converged and infeasibility is not
+    established).
     """
 
     status: str
@@ -270,6 +283,7 @@ class CalibrationResult:
             "residuals": None if sol is None else sol.to_summary()["residuals"],
             "solve_time_s": None if sol is None else _f(sol.solve_time_s),
             "moved_parameters": None if sol is None else {m.name: m.to_summary() for m in sol.moved},
+            "parameter_changes": None if sol is None else sol.parameter_changes,
             "window": None if sol is None or sol.window is None else sol.window.to_summary(),
             "selected": self.selected,
             "selection_rule": self.selection_rule,
@@ -361,6 +375,7 @@ def plot_windows(result: CalibrationResult, path: pathlib.Path) -> bool:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     fig, ax = plt.subplots(figsize=(7.0, 4.2))
     lo_all, hi_all = [], []
@@ -377,10 +392,15 @@ def plot_windows(result: CalibrationResult, path: pathlib.Path) -> bool:
         hi_all.append(w.upper_edge or w.scan_range[1])
     ax.axhline(0.0, color="k", lw=0.8)
     ax.axhline(result.target_growth_rate, color="0.5", ls="--", lw=0.8, label="target growth rate")
-    ax.set_xlim(min(lo_all + [1.0]) / 1.5, max(hi_all + [1.0]) * 1.5)
+    xlo, xhi = min(lo_all + [1.0]) / 1.5, max(hi_all + [1.0]) * 1.5
+    ax.set_xlim(xlo, xhi)
+    nice = np.array([b * 10.0**e for e in range(-2, 3) for b in (1, 2, 5)])
+    ax.set_xticks(nice[(nice >= xlo) & (nice <= xhi)])
+    ax.xaxis.set_major_formatter(matplotlib.ticker.FormatStrFormatter("%g"))
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.set_xlabel("ky drift factor r (ky = r ky,calibrated) [-]")
     ax.set_ylabel("spectral abscissa max Re(lambda) [1/s]")
-    ax.set_title("Calibrated solutions in their ky window (dotted: stability edges, dash-dot: crossing)")
+    ax.set_title("Calibrated solutions in their ky window\n(dotted: stability edges, dash-dot: frequency crossing)", fontsize=10)
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=120)

@@ -90,7 +90,12 @@ def calibrate(
             candidates.append((k, o))
             records_outcome.append("candidate")
         else:
-            records_outcome.append("not_converged" if feasible else "infeasible")
+            if feasible:
+                records_outcome.append("not_converged")
+            elif o.ipopt_status == "Infeasible_Problem_Detected":
+                records_outcome.append("infeasible")
+            else:
+                records_outcome.append(f"failed ({o.ipopt_status})")
 
     groups = _deduplicate(problem, candidates)
     solutions: list[CalibrationSolution] = []
@@ -118,7 +123,7 @@ def calibrate(
         for o, r in zip(outcomes, records_outcome)
     )
 
-    status, message, selected, best_growth = _decide(problem, spec, solutions, starts)
+    status, message, selected, best_growth = _decide(problem, spec, solutions, records)
     return CalibrationResult(
         status=status,
         message=message,
@@ -214,6 +219,7 @@ def _verify(problem: CalibrationProblem, o: SolveOutcome, n_starts: int, rtol: f
         eigenvalues=lam,
         matched_eigenvalue=matched,
         dominant_eigenvalue=dominant,
+        is_dominant=bool(is_dominant),
         relative_error_frequency=float(err_f),
         relative_error_growth_rate=float(err_g),
         eigen_residual=residual,
@@ -224,6 +230,7 @@ def _verify(problem: CalibrationProblem, o: SolveOutcome, n_starts: int, rtol: f
         solve_time_s=o.solve_time_s,
         n_starts=n_starts,
         window=ky_window(problem.host, values),
+        host_nominal=dict(problem.host.nominal),
     )
 
 
@@ -305,7 +312,10 @@ def _frequency_crossing(host: SymbolicModel, p: np.ndarray, j: int) -> float | N
 
 
 def _decide(
-    problem: CalibrationProblem, spec: CalibrationSpec, solutions: list[CalibrationSolution], starts: list
+    problem: CalibrationProblem,
+    spec: CalibrationSpec,
+    solutions: list[CalibrationSolution],
+    records: tuple[StartRecord, ...],
 ) -> tuple[str, str, int | None, float | None]:
     target = f"{problem.target_growth_rate:g} 1/s at {problem.target_frequency_hz:g} Hz"
     ok = [i for i, s in enumerate(solutions) if s.status == STATUS_OK]
@@ -350,11 +360,24 @@ def _decide(
             None,
             None,
         )
+    counts: dict[str, int] = {}
+    for r in records:
+        counts[r.ipopt_status] = counts.get(r.ipopt_status, 0) + 1
+    statuses = ", ".join(f"{k} x{v}" for k, v in sorted(counts.items()))
     best = best_reachable_growth_rate(problem, seed=spec.seed)
-    msg = f"the target {target} is not reachable within the bounds ({len(starts)} starts, none feasible)"
-    if best is not None:
-        msg += f"; the largest growth rate found at {problem.target_frequency_hz:g} Hz is {best:.6g} 1/s"
-    return "infeasible", msg + "; no calibrated model produced", None, best
+    out_of_reach = best is not None and best < problem.target_growth_rate
+    if out_of_reach or any(r.outcome == "infeasible" for r in records):
+        msg = f"the target {target} is not reachable within the bounds (no feasible point from {len(records)} starts; IPOPT: {statuses})"
+        if best is not None:
+            msg += f"; the largest growth rate found at {problem.target_frequency_hz:g} Hz is {best:.6g} 1/s"
+        return "infeasible", msg + "; no calibrated model produced", None, best
+    return (
+        "failed",
+        f"IPOPT found no solution from {len(records)} starts ({statuses}) and infeasibility is not "
+        "established; raise max_iterations or multistart. No calibrated model produced",
+        None,
+        best,
+    )
 
 
 def _uniqueness(solutions: list[CalibrationSolution], records: tuple[StartRecord, ...]) -> str:

@@ -12,7 +12,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -96,12 +96,13 @@ def pi_map(
     # Fine bracketing grid: crossings closer than a grid step would be missed.
     scan = np.linspace(*pi1_range, 4 * n_pi1 + 1)
     numeric_undamped, numeric_damped, numeric_tmd, errors = [], [], [], []
+    mismatches = 0
     for j, p2 in enumerate(progress(pi2_b, "Pi1-Pi2 boundary", options)):
         crit = _onsets_along_pi1(undamped, p2, scan)
         exact = sorted(x for x in (flutter[j], divergence[j])
                        if np.isfinite(x) and pi1_range[0] < x < pi1_range[1])
         if len(crit) != len(exact):
-            errors.append(float("inf"))
+            mismatches += 1
         elif crit:
             errors.append(float(np.max(np.abs(np.array(crit) - np.array(exact)))))
         numeric_undamped.append(_first(crit))
@@ -128,6 +129,7 @@ def pi_map(
         onset_pi1_tmd_numeric=np.array(numeric_tmd) if problem.tmds else None,
         max_boundary_error=float(max(errors)) if errors else float("nan"),
         boundary_rows_compared=len(errors),
+        boundary_count_mismatches=mismatches,
         marks=(point,) + tuple(marks),
     )
 
@@ -257,9 +259,3 @@ def collapse_check(
         cases=cases,
     )
 
-
-def map_point_realiser(problem: NondimensionalProblem) -> Callable[[float, float], NondimensionalProblem]:
-    """(Pi1, Pi2) -> problem on the map slice (for marking or re-dimensionalising map points)."""
-    from .pi_groups import slice_point
-
-    return lambda pi1, pi2: slice_point(problem, pi1, pi2)

@@ -59,6 +59,7 @@ class PiMap:
     onset_pi1_tmd_numeric: np.ndarray | None
     max_boundary_error: float
     boundary_rows_compared: int
+    boundary_count_mismatches: int
     marks: tuple[MarkedPoint, ...]
 
     def to_summary(self) -> dict:
@@ -68,6 +69,7 @@ class PiMap:
             "pi2_range": [float(self.pi2[0]), float(self.pi2[-1])],
             "boundary_max_abs_error_closed_form_vs_numeric": _f(self.max_boundary_error),
             "boundary_rows_compared": self.boundary_rows_compared,
+            "boundary_rows_with_crossing_count_mismatch": self.boundary_count_mismatches,
             "boundary_pi2": _list(self.boundary_pi2),
             "flutter_pi1_closed_form": _list(self.flutter_pi1_closed_form),
             "onset_pi1_damped_numeric": _list(self.onset_pi1_damped_numeric),
@@ -237,6 +239,10 @@ class NondimensionalResult:
                          f"{t.mass_ratio:.4g}, {t.tuning_ratio:.6g}, {c.tuning_ratio:.6g}, {t.damping_ratio:.4g} |")
         lines += [
             "",
+            "Pi2 follows the normal-force model: K22* = Ky + Ks sin^2 a in the springs model (the seed's general-angle "
+            "formula adds KN, which holds for the contact model only). In the springs model KN = K22*, so "
+            "Pi1/K22* = mu.",
+            "",
             "The characteristic polynomial depends on the couplings only through K12* K21* (diagonal M, D; TMDs "
             "on single DOFs), so in the time scale w2 = sqrt(K22*) w0 the undamped growth rate sigma/w2 is a "
             "function of (Pi2, kappa) alone; damping and TMDs add D/sqrt(K22*), m_R, gamma/sqrt(K22*), zeta. "
@@ -247,7 +253,7 @@ class NondimensionalResult:
             f"Slice through the problem: Kx and mu vary, Pi3 = {pm.pi3:.4g}, K22* = {pm.K22:.4g}, KN = {pm.KN:.4g} "
             f"and D held. Closed-form boundary Pi1 = K22* [(Pi2^2-1)^2 + 4 Pi3^2] / (4 Pi3) against brentq roots "
             f"of the spectral abscissa: max |error| = {pm.max_boundary_error:.2e} over {pm.boundary_rows_compared} "
-            "rows.",
+            f"rows with crossings ({pm.boundary_count_mismatches} rows where the number of crossings differs).",
             "",
             f"![Pi1-Pi2 map]({rel}/nondim_pi_map.png)",
             "",
@@ -256,7 +262,8 @@ class NondimensionalResult:
             f"Tuning gamma = {dm.tuning_ratio:.6g} (w_t/w0) = {dm.tuning_ratio_w2:.6g} (w_t/w2), TMD on {dm.dof}. "
             f"Host sigma/w0 = {dm.host_growth_rate:.4g}; best on the grid m_R = {dm.best_mass_ratio:.4g}, "
             f"zeta = {dm.best_damping_ratio:.4g}, sigma/w0 = {dm.best_growth_rate:.4g}; "
-            f"stable fraction {dm.stable_fraction:.2f}.",
+            f"stable fraction {dm.stable_fraction:.2f}."
+            + (" No (m_R, zeta) on the grid stabilises at this tuning." if dm.stable_fraction == 0 else ""),
             "",
             f"![design map]({rel}/nondim_design_map.png)",
             "",

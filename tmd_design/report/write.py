@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import json
 import math
+import shutil
 from pathlib import Path
 
 import numpy as np
 
 from ..pipeline import ProblemResult
+from .html import to_html
 from .output import atomic_directory
 from .provenance import git_revision, versions
 
@@ -52,8 +54,17 @@ def summary(result: ProblemResult) -> dict:
             "parameters": dict(result.space.model.nominal),
         },
         "studies": [s.to_summary() for s in result.studies],
+        **{key: section.to_summary() for key, _, section in result.sections},
         "timings_s": result.timings_s,
     })
+
+
+EARLY = ("identification", "calibration")
+
+
+def _section_md(heading: str, body: str) -> str:
+    """A section under its pipeline heading; a body that brings its own level-2 title keeps it."""
+    return body if body.lstrip().startswith("## ") else f"## {heading}\n\n{body}"
 
 
 def _matrix_md(label: str, X: np.ndarray) -> str:
@@ -89,10 +100,16 @@ def markdown(result: ProblemResult, fig_dir: Path) -> str:
         "Growth rates below about 10 sqrt(eps) |λ| are numerically zero (defective eigenvalues at coalescence).",
         "",
     ]
+    early = [s for s in result.sections if s[0] in EARLY]
+    late = [s for s in result.sections if s[0] not in EARLY]
+    for _, heading, section in early:
+        parts += [_section_md(heading, section.report_markdown(fig_dir, FIG_DIR)), ""]
     if result.studies:
         parts += ["## Eigenvalue studies", ""]
         for s in result.studies:
             parts.append(s.report_markdown(fig_dir, FIG_DIR))
+    for _, heading, section in late:
+        parts += [_section_md(heading, section.report_markdown(fig_dir, FIG_DIR)), ""]
     parts += ["## Appendix: provenance", "", f"- source: `{result.source}`"]
     parts += [f"- {k}: {v}" for k, v in versions().items()]
     rev = git_revision(Path(__file__).parent)
@@ -102,12 +119,21 @@ def markdown(result: ProblemResult, fig_dir: Path) -> str:
 
 
 def write_report(result: ProblemResult, out_root: Path) -> Path:
-    """Write ``out_root/NAME/`` atomically; returns the final folder."""
-    target = Path(out_root) / result.name
+    """Write ``out_root/NAME/`` atomically; returns the final folder.
+
+    A failed run (a solve that did not meet its target, an infeasible design) writes its
+    diagnostic report to ``NAME.failed/`` instead, so an earlier good report is never replaced by
+    a failure; a later successful run removes the stale ``.failed`` folder.
+    """
+    good = Path(out_root) / result.name
+    target = good if result.ok else good.with_name(result.name + ".failed")
     with atomic_directory(target) as tmp:
         fig_dir = tmp / FIG_DIR
         fig_dir.mkdir()
         text = markdown(result, fig_dir)
         (tmp / "report.md").write_text(text, encoding="utf-8")
+        (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
         (tmp / "summary.json").write_text(json.dumps(summary(result), indent=2, allow_nan=False), encoding="utf-8")
+    if result.ok:
+        shutil.rmtree(good.with_name(result.name + ".failed"), ignore_errors=True)
     return target

@@ -28,26 +28,39 @@ from .base import Finite, NonNegative, Positive, Range, Strict
 PARAMETERISATIONS = ("stiffness_scale", "ky_ratio")
 
 
-class SignalTarget(Strict):
-    """A measured signal whose dominant growing mode is the target (resolved by ``tmd_design.identify``)."""
-
-    file: str
-    channel: str | None = None
-    sample_rate_hz: Positive | None = None
-
-
 class CalibrationTarget(Strict):
-    """The measured mode: frequency plus growth rate or damping ratio, or a signal to identify it from."""
+    """The measured mode: frequency plus growth rate or damping ratio, or a signal to identify it from.
+
+    A signal target reads ``target: {signal: data/x.csv, channel: accel_m_per_s2}`` (the fields of
+    :class:`tmd_design.identify.SignalSource`); the pipeline identifies the mode before calibrating.
+    """
 
     frequency_hz: Positive | None = None
     growth_rate_per_s: Finite | None = None
     damping_ratio: Finite | None = None
     damping_convention: Literal["classical", "squeal"] | None = None
-    signal: SignalTarget | None = None
+    signal: str | None = None
+    channel: str | None = None
+    sample_rate_hz: Positive | None = None
+    t_start_s: Finite | None = None
+    t_end_s: Finite | None = None
+    max_frequency_hz: Positive | None = None
+
+    def signal_source(self):
+        """The signal part as an identification request (None for explicit numbers)."""
+        if self.signal is None:
+            return None
+        from ..identify import SignalSource
+
+        return SignalSource(signal=self.signal, channel=self.channel, sample_rate_hz=self.sample_rate_hz,
+                            t_start_s=self.t_start_s, t_end_s=self.t_end_s, max_frequency_hz=self.max_frequency_hz)
 
     @model_validator(mode="after")
     def _one_definition(self) -> CalibrationTarget:
         numbers = (self.frequency_hz, self.growth_rate_per_s, self.damping_ratio, self.damping_convention)
+        signal_only = (self.channel, self.sample_rate_hz, self.t_start_s, self.t_end_s, self.max_frequency_hz)
+        if self.signal is None and any(v is not None for v in signal_only):
+            raise ValueError("channel, sample_rate_hz, t_start_s, t_end_s, max_frequency_hz belong to a `signal` target")
         if self.signal is not None:
             if any(v is not None for v in numbers):
                 raise ValueError("give either `signal` or explicit numbers (frequency_hz, ...), not both")

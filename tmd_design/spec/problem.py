@@ -8,7 +8,9 @@ from pydantic import Field
 
 from .base import Strict
 from .loader import Located, ProblemError, load_located, validate_located
+from .calibration import CalibrationSpec
 from .model import ModelSpec
+from .nondim import NondimensionalSpec
 from .studies import StudySpec
 from typing import Annotated
 
@@ -20,6 +22,8 @@ class Problem(Strict):
     description: str = ""
     model: ModelSpec
     studies: list[StudySpec] = []
+    calibration: CalibrationSpec | None = None
+    nondimensional: NondimensionalSpec | None = None
 
 
 def physics_warnings(problem: Problem) -> list[tuple[tuple, str]]:

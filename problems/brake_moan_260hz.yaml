@@ -1,0 +1,36 @@
+# Brake moan at 260 Hz: the seed's calibration ("Model Calibration") and TMD design.
+#
+# Shape: the seed's stiffness ratios kx : ky : kc = 11 : 20 : 10 (m = 1 kg, coupling spring at
+# 45 deg, normal force from the y springs), scaled by ONE factor so the ratios are kept; the friction
+# coefficient is free. Target: the measured unstable mode, 260 Hz with growth rate +12.8 1/s.
+# Structural damping: 1 % modal damping on both DOFs at 260 Hz, d = 2 * 0.01 * m * (2 pi 260)
+# = 32.67 N s/m. The seed does not state its own damping; this is our explicit choice, and the
+# conclusions depend on it (see the report).
+name: brake_moan_260hz
+description: >
+  Calibrate the seed's 2-DOF friction oscillator to the measured 260 Hz brake moan (+12.8 1/s),
+  then design a robust tuned mass damper against stiffness drift.
+model:
+  family: friction_2dof
+  normal_force: springs
+  parameters:
+    m_kg: 1.0
+    kx_N_per_m: 11.0
+    ky_N_per_m: 20.0
+    kc_N_per_m: 10.0
+    alpha_deg: 45.0
+    mu: 0.3
+calibration:
+  target: {frequency_hz: 260.0, growth_rate_per_s: 12.8}
+  free:
+    - {parameterisation: stiffness_scale, bounds: [1.0e3, 1.0e7]}
+    - {parameter: mu, bounds: [0.0, 1.0]}
+  structural_damping: {modal_damping_ratio: 0.01}
+  multistart: 8
+studies:
+  - kind: sweep
+    name: drift_no_tmd
+    description: Growth rate of the calibrated model (no TMD) against the stiffness drift factor r (ky = r ky_nominal), the seed's robustness axis.
+    parameter: ky_drift
+    range: [0.7, 1.3]
+    points: 601

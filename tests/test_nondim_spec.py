@@ -1,0 +1,52 @@
+"""The ``nondimensional`` YAML section and the runner end to end (small grids)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from pydantic import ValidationError
+
+from tmd_design.models import TMDAttachment
+from tmd_design.nondim import run_nondimensional
+from tmd_design.progress import RunOptions
+from tmd_design.spec.nondim import NondimensionalSpec
+
+CALIBRATED = dict(m_kg=1.0, kx_N_per_m=1431695.07, ky_N_per_m=2603081.94, kc_N_per_m=1301540.97,
+                  mu=0.366279657, dx_N_s_per_m=32.6725636, dy_N_s_per_m=32.6725636)
+W = 2 * np.pi * 260.0
+
+
+def test_spec_defaults_and_strictness():
+    s = NondimensionalSpec()
+    assert s.pi2_range == (0.5, 1.5) and s.collapse_samples == 200
+    with pytest.raises(ValidationError):
+        NondimensionalSpec(pi1_rang=(0, 1))  # unknown key
+    with pytest.raises(ValidationError):
+        NondimensionalSpec(pi1_range=(1.0, 0.5))  # unordered
+    with pytest.raises(ValidationError):
+        NondimensionalSpec(collapse_alpha_deg_range=(0.0, 45.0))  # Pi3 = 0 cannot fix kappa
+    with pytest.raises(ValidationError):
+        NondimensionalSpec(marks=[{"label": "x", "pi1": -0.1, "pi2": 1.0}])
+    s = NondimensionalSpec.model_validate({"marks": [{"label": "seed", "pi1": 0.45, "pi2": 0.8}],
+                                           "collapse_families": ["contact"]})
+    assert s.marks[0].pi2 == 0.8
+
+
+def test_runner_summary_and_report(tmp_path):
+    spec = NondimensionalSpec(pi1_points=15, pi2_points=9, boundary_points=7, design_points=7,
+                              collapse_samples=8, marks=[{"label": "seed", "pi1": 0.45, "pi2": 0.8}])
+    tmd = TMDAttachment("tmd1", "y", 0.05, 0.05 * W**2, 2 * 0.1 * 0.05 * W)
+    res = run_nondimensional(spec, CALIBRATED, "springs", [tmd], RunOptions(quiet=True), "calibrated brake moan")
+    summary = json.loads(json.dumps(res.to_summary(), allow_nan=False))
+    assert summary["round_trip"]["eigenvalue_rel_error"] < 1e-12
+    assert summary["groups"]["pi1_mu_KN"] == pytest.approx(0.366279657 * 1.25, rel=1e-9)
+    assert summary["pi_map"]["boundary_max_abs_error_closed_form_vs_numeric"] < 1e-8
+    assert summary["collapse"]["two_groups_determine_stability"] is False
+    assert [m["label"] for m in summary["pi_map"]["marks"]] == ["calibrated brake moan", "seed"]
+    md = res.report_markdown(tmp_path / "fig", "fig")
+    for name in ("nondim_pi_map.png", "nondim_design_map.png", "nondim_collapse.png"):
+        assert (tmp_path / "fig" / name).stat().st_size > 1000
+        assert f"fig/{name}" in md
+    assert "sign error" in md and "does not hold" in md
