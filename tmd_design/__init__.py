@@ -6,3 +6,12 @@ report writes them out.
 """
 
 __version__ = "0.1.0"
+
+
+def __getattr__(name: str):
+    # The API pulls in CasADi and matplotlib; load it on first use so `import tmd_design` stays cheap.
+    if name in ("load", "from_dict", "save", "summary", "ProblemFile"):
+        from . import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'tmd_design' has no attribute {name!r}")

@@ -317,9 +317,9 @@ class FloquetMap:
         fig.savefig(path, dpi=120)
         plt.close(fig)
 
-    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
+    def report_markdown(self, fig_dir: pathlib.Path, rel: str, stem: str | None = None) -> str:
         fig_dir.mkdir(parents=True, exist_ok=True)
-        name = f"floquet_map_{self.parameter}.png"
+        name = f"floquet_map_{stem or self.parameter}.png"
         self.plot(fig_dir / name)
         s = self.to_summary()
         return "\n".join(
@@ -367,3 +367,33 @@ def floquet_map(
         ex[i, j] = float(np.max(np.log(np.abs(rho)))) * f[i]
     tol = np.array([solver.neutral_tolerance(fi) for fi in f])[:, None] * np.ones((1, a.size))
     return FloquetMap(parameter, kind, float(r0), a, f, ex, fmax, fmean, label, tol)
+
+
+@dataclass(frozen=True)
+class FloquetStudies:
+    """The ``floquet`` studies of a problem: per study a point result and/or a map."""
+
+    entries: tuple[tuple[str, str, FloquetResult | None, FloquetMap | None], ...]  # (name, design, point, map)
+
+    def to_summary(self) -> list[dict]:
+        return [
+            {"name": n, "design": d, "point": None if p is None else p.to_summary(),
+             "map": None if m is None else m.to_summary()}
+            for n, d, p, m in self.entries
+        ]
+
+    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
+        parts = [
+            "A periodic drift r(t) = r0 + a sin(2 pi f t) is decided by the Floquet multipliers of the "
+            "monodromy matrix over one period (CasADi integrator), not by the frozen-time growth rate "
+            "or by the fraction of the period spent frozen-unstable; both frozen-time predictions are "
+            "shown beside the exact answer.",
+            "",
+        ]
+        for n, d, p, m in self.entries:
+            parts += [f"### Floquet `{n}` (design: {d})", ""]
+            if p is not None:
+                parts.append(p.report_markdown(fig_dir, rel))
+            if m is not None:
+                parts.append(m.report_markdown(fig_dir, rel, stem=n))
+        return "\n".join(parts)

@@ -135,12 +135,49 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) 
     else:
         studies = []
 
+    designs = _named_designs(space)
+    if problem.time_domain is not None and not r.failed:
+        r.step("time_domain", "Time-domain verification", _time_domain, problem, host, designs, options)
+    if problem.floquet and not r.failed:
+        r.step("floquet", "Periodic drift: Floquet analysis", _floquet, problem, host, designs, options)
+
     if problem.nondimensional is not None and not r.failed:
         r.step("nondimensional", "Nondimensional form and Pi groups", _nondimensional, problem, space, options, name)
 
     return ProblemResult(name=name, problem=problem, source=located.source, space=space, studies=tuple(studies),
                          sections=tuple(r.sections), status="failed" if r.failed else "ok",
                          messages=tuple(r.messages), timings_s=r.timings)
+
+
+def _named_designs(space: ParameterSpace) -> dict:
+    """Designs later stages may refer to by name: the model's own TMDs as ``model_tmds``."""
+    from .timedomain.study import Design
+
+    tmds = tmd_attachments(space)
+    return {"model_tmds": Design("model_tmds", tuple(tmds))} if tmds else {}
+
+
+def _time_domain(problem: Problem, host, designs: dict, options: RunOptions):
+    from .timedomain.study import run_spec
+
+    try:
+        return run_spec(problem.time_domain, host, designs, options)
+    except (KeyError, ValueError) as exc:
+        raise ProblemError(f"time_domain: {exc.args[0] if exc.args else exc}") from None
+
+
+def _floquet(problem: Problem, host, designs: dict, options: RunOptions):
+    from .floquet import FloquetStudies
+    from .timedomain.study import run_floquet_spec
+
+    entries = []
+    for spec in problem.floquet:
+        try:
+            point, fmap = run_floquet_spec(spec, host, designs, options)
+        except (KeyError, ValueError) as exc:
+            raise ProblemError(f"floquet {spec.name}: {exc.args[0] if exc.args else exc}") from None
+        entries.append((spec.name, spec.design, point, fmap))
+    return FloquetStudies(tuple(entries))
 
 
 def _nondimensional(problem: Problem, space: ParameterSpace, options: RunOptions, label: str):

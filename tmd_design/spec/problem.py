@@ -9,7 +9,9 @@ from pydantic import Field
 from .base import Strict
 from .loader import Located, ProblemError, load_located, validate_located
 from .calibration import CalibrationSpec
+from .floquet import FloquetSpec
 from .model import ModelSpec
+from .time_domain import TimeDomainSpec
 from .nondim import NondimensionalSpec
 from .studies import StudySpec
 from typing import Annotated
@@ -23,6 +25,8 @@ class Problem(Strict):
     model: ModelSpec
     studies: list[StudySpec] = []
     calibration: CalibrationSpec | None = None
+    time_domain: TimeDomainSpec | None = None
+    floquet: list[FloquetSpec] = []
     nondimensional: NondimensionalSpec | None = None
 
 

@@ -349,7 +349,8 @@ def simulate(
         f"{var.parameter}": (lambda q, v, t, var=var: parameter_expressions(model, t, vals, (var,))[model.index(var.parameter)])
         for var in scenario.variations
     }
-    w = reference_frequency(model, vals)
+    A0 = model.state_matrices(parameter_history(model, [0.0], vals, scenario.variations))[0]
+    w = float(np.abs(np.linalg.eigvals(A0)).max()) or 1.0  # time scale from the system at t = 0
     traj = integrate_second_order(
         name or f"{scenario.name}:{model.name}", model.dof_names, accel, q0, v0, scenario.duration_s, w,
         options, bound, signals,

@@ -22,10 +22,12 @@ def _thin(*arrays: np.ndarray) -> list[np.ndarray]:
     return [a[::step] for a in arrays]
 
 
-def _shade_unstable(ax, t: np.ndarray, sigma: np.ndarray, label: str | None = "frozen-time unstable") -> None:
+def _shade_unstable(ax, t: np.ndarray, sigma: np.ndarray, label: str | None = "frozen-time unstable",
+                    color: str = "red") -> None:
+    # growth rates within LAPACK noise of zero (undamped neutral modes) are not shaded
     unstable = sigma > 1e-9 * max(1.0, float(np.max(np.abs(sigma))))
     if np.any(unstable):
-        ax.fill_between(t, 0, 1, where=unstable, transform=ax.get_xaxis_transform(), color="red", alpha=0.12,
+        ax.fill_between(t, 0, 1, where=unstable, transform=ax.get_xaxis_transform(), color=color, alpha=0.12,
                         step="mid", label=label)
 
 
@@ -93,10 +95,8 @@ def plot_comparison(runs: Sequence[RunResult], path: pathlib.Path) -> None:
         ax2.plot(r.t_abscissa_s, r.frozen_abscissa_per_s, lw=1.0, color=f"C{k}", label=r.design)
         if r.diverged:
             ax1.axvline(r.divergence_time_s, color=f"C{k}", ls="--", lw=0.8)
-    # shade where the first design that is unstable at some time is unstable
-    for r in runs:
-        _shade_unstable(ax2, r.t_abscissa_s, r.frozen_abscissa_per_s, f"frozen-unstable ({r.design})")
-        break
+    for k, r in enumerate(runs):
+        _shade_unstable(ax2, r.t_abscissa_s, r.frozen_abscissa_per_s, f"frozen-unstable ({r.design})", f"C{k}")
     fac = runs[0].trajectory.divergence_factor
     ax1.axhline(fac, color="r", ls=":", lw=0.8, label=f"divergence threshold {fac:g}x")
     ax1.set_ylabel("||z|| / ||z(0)|| [-]")

@@ -1,0 +1,90 @@
+"""Floquet multipliers (CasADi CVODES monodromy) against an independent scipy computation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from tmd_design.floquet import FloquetSolver, floquet, floquet_map
+from tmd_design.models import friction_oscillator
+from tmd_design.progress import RunOptions
+from tmd_design.stability import spectral_abscissa
+
+EDGE = {  # contract, issue 10: growth 12.8 1/s at 260 Hz
+    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
+    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
+}
+
+
+def _seed_monodromy_scipy() -> np.ndarray:
+    """Phi(1 s) of the seed base model, mu = 0.5, ky(t) = 25 + 5 sin(2 pi t), written out by hand."""
+
+    def A(t):
+        ky, mu, kx, kc = 25 + 5 * np.sin(2 * np.pi * t), 0.5, 11.0, 10.0
+        K = np.array([[kx + kc / 2, -kc / 2 + mu * (ky + kc / 2)], [-kc / 2, ky + kc / 2]])
+        return np.block([[np.zeros((2, 2)), np.eye(2)], [-K, np.zeros((2, 2))]])
+
+    sol = solve_ivp(lambda t, y: (A(t) @ y.reshape(4, 4)).ravel(), (0.0, 1.0), np.eye(4).ravel(),
+                    method="DOP853", rtol=1e-12, atol=1e-14)
+    return sol.y[:, -1].reshape(4, 4)
+
+
+def test_seed_reference_exponent_against_scipy():
+    """Seed case: Floquet exponent by CasADi (Adams, rtol 1e-11) = scipy DOP853 (rtol 1e-12) to 1e-6 1/s.
+
+    Both give 0.138102 1/s (the brief asks for 1e-4); frozen-time mean (0.1847) and max (0.4563)
+    are far off, which the test also pins (frozen max = sigma at ky = 20, the closed-form biquadratic).
+    """
+    res = floquet(friction_oscillator(), "ky_N_per_m", 25.0, 5.0, 1.0, kind="absolute", values={"mu": 0.5})
+    ref = float(np.max(np.log(np.abs(np.linalg.eigvals(_seed_monodromy_scipy())))))
+    assert abs(res.exponent_per_s - ref) < 1e-6, (res.exponent_per_s, ref)
+    assert res.exponent_per_s == pytest.approx(0.138102, abs=1e-4)
+    assert not res.stable
+    # frozen max at ky = 20: s^2 + 41 s + 437.5 = 0, lambda = sqrt(s), sigma = sqrt((|s| + Re s) / 2)
+    s_abs, s_re = math.sqrt(437.5), -41 / 2
+    assert res.frozen_max_per_s == pytest.approx(math.sqrt((s_abs + s_re) / 2), rel=1e-3)
+    assert res.frozen_mean_per_s > 1.2 * res.exponent_per_s
+
+
+def test_undamped_multipliers_conserve_volume():
+    """Undamped: trace A = 0, so det Phi = 1 (Liouville) and the product of |rho| is 1."""
+    res = floquet(friction_oscillator(), "ky_N_per_m", 25.0, 5.0, 1.0, kind="absolute", values={"mu": 0.5})
+    assert np.prod(np.abs(res.multipliers)) == pytest.approx(1.0, abs=1e-8)
+
+
+def test_zero_amplitude_gives_spectral_abscissa():
+    """a = 0: time-invariant, Floquet exponent = spectral abscissa (12.8 1/s on the 260 Hz host)."""
+    host = friction_oscillator(EDGE)
+    sigma = spectral_abscissa(np.array(host.state_function(host.parameter_vector())))
+    res = floquet(host, "ky_N_per_m", 1.0, 0.0, 2.0)
+    assert res.exponent_per_s == pytest.approx(sigma, rel=1e-6)
+    assert sigma == pytest.approx(12.8, rel=1e-6)
+
+
+def test_factor_and_absolute_agree():
+    """kind=factor on ky = 20 with r = 1.25 + 0.25 sin is the absolute ky = 25 + 5 sin."""
+    m = friction_oscillator({"mu": 0.5})
+    a = floquet(m, "ky_N_per_m", 1.25, 0.25, 1.0, kind="factor")
+    b = floquet(m, "ky_N_per_m", 25.0, 5.0, 1.0, kind="absolute")
+    assert a.exponent_per_s == pytest.approx(b.exponent_per_s, abs=1e-8)
+
+
+def test_map_shapes_and_frozen_independent_of_frequency():
+    host = friction_oscillator(EDGE)
+    fm = floquet_map(host, "ky_N_per_m", 1.0, [0.0, 0.2], [1.0, 4.0], options=RunOptions(quiet=True))
+    assert fm.exponent_per_s.shape == (2, 2)
+    assert np.allclose(fm.frozen_max_per_s[0], fm.frozen_max_per_s[1])
+    # a = 0 column: exponent = 12.8 at every frequency
+    assert np.allclose(fm.exponent_per_s[:, 0], 12.8, rtol=1e-5)
+    s = fm.to_summary()
+    assert 0 <= s["frozen_mean_misclassified_fraction"] <= 1
+
+
+def test_solver_reuse_matches_fresh():
+    solver = FloquetSolver(friction_oscillator({"mu": 0.5}), "ky_N_per_m", "absolute")
+    r1 = solver.solve(25.0, 5.0, 1.0)
+    r2 = solver.solve(25.0, 5.0, 1.0)
+    assert r1.exponent_per_s == r2.exponent_per_s

@@ -1,0 +1,193 @@
+"""Time-domain integration (CasADi CVODES) against closed forms and independent integrators."""
+
+from __future__ import annotations
+
+import json
+import math
+import warnings
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+from scipy.linalg import expm
+
+from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.stability import spectral_abscissa
+from tmd_design.timedomain import (
+    IntegratorOptions,
+    ParameterVariation,
+    Scenario,
+    analyse,
+    crossing_time,
+    envelope,
+    simulate,
+)
+
+# Calibrated brake-moan host (contract: fsolve calibration, dominant eigenvalue 12.8 + i 2 pi 260).
+CALIBRATED = {
+    "kx_N_per_m": 1431695.07, "ky_N_per_m": 2603081.94, "kc_N_per_m": 1301540.97,
+    "mu": 0.366279657, "dx_N_s_per_m": 32.6725636, "dy_N_s_per_m": 32.6725636,
+}
+
+# Low-k_y-edge variant (contract, issue 10): growth 12.8 1/s at 260 Hz; a 260 Hz TMD stabilises it.
+EDGE = {
+    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
+    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
+}
+
+
+def _A(model, values=None):
+    return np.array(model.state_function(model.parameter_vector(values)))
+
+
+def _expm_reference(A, z0, t):
+    """expm(A t_k) z0 on a uniform grid, by the exact one-step propagator (rounding error ~ k eps)."""
+    step = expm(A * (t[1] - t[0]))
+    out = np.empty((len(t), len(z0)))
+    out[0] = z0
+    for k in range(1, len(t)):
+        out[k] = step @ out[k - 1]
+    return out
+
+
+@pytest.mark.parametrize("case", ["seed_mu_0.4", "calibrated_with_tmd"])
+def test_matches_matrix_exponential(case):
+    """Time-invariant system: z(t) = expm(A t) z0 (closed form); rel. error < 1e-6."""
+    if case == "seed_mu_0.4":
+        model, dur = friction_oscillator({"mu": 0.4}), 20.0
+    else:
+        host = friction_oscillator(EDGE)
+        m, k, d = tmd_si(0.05, 1.0, 0.10, 1.0, 2 * math.pi * 260)
+        model, dur = with_tmds(host, [TMDAttachment("tmd1", "y", m, k, d)]), 0.5
+    sc = Scenario("lti", dur, initial_displacement_m={"x": 1e-3, "y": -2e-4})
+    tr, _, _ = simulate(model, sc, IntegratorOptions())
+    assert tr.completed and not tr.diverged
+    n = model.n_dof
+    z0 = np.r_[tr.q[0], tr.v[0]]
+    ref = _expm_reference(_A(model), z0, tr.t_s)
+    got = np.c_[tr.q, tr.v]
+    # velocities compared in the same scaled units the solver uses (v / omega_ref)
+    scale = np.r_[np.ones(n), np.full(n, 1 / tr.omega_ref_rad_per_s)]
+    err = np.abs((got - ref) * scale).max() / np.abs(ref * scale).max()
+    assert err < 1e-6, err
+
+
+@pytest.mark.parametrize("values,duration", [({"mu": 0.4}, 80.0), (CALIBRATED, 1.0)])
+def test_envelope_growth_rate_matches_eigenvalue(values, duration):
+    """Fitted envelope growth (second half, generic initial state) = max Re(lambda) within 1 %."""
+    model = friction_oscillator(values)
+    sigma = spectral_abscissa(_A(model))
+    sc = Scenario("g", duration, initial_displacement_m={"x": 1e-3})
+    tr, _, _ = simulate(model, sc, IntegratorOptions(divergence_factor=1e12))
+    r = analyse("g", "host", tr, *simulate(model, sc)[1:])
+    rates = r.envelope.finite_window_rates
+    late = float(np.mean(rates[len(rates) // 2:]))
+    assert abs(late / sigma - 1) < 0.01, (late, sigma)
+
+
+def test_pure_mode_growth_rate_exact():
+    """Initial state = Re(eigenvector): a single mode, so the peak fit gives sigma to 1e-4 relative."""
+    model = friction_oscillator({"mu": 0.5})
+    ev, V = np.linalg.eig(_A(model))
+    i = int(np.argmax(ev.real))
+    z0 = np.real(V[:, i] / V[0, i]) * 1e-3
+    sc = Scenario("mode", 40.0, initial_displacement_m={"x": z0[0], "y": z0[1]},
+                  initial_velocity_m_per_s={"x": z0[2], "y": z0[3]})
+    tr, ta, sig = simulate(model, sc)
+    r = analyse("mode", "host", tr, ta, sig)
+    assert abs(r.envelope.growth_rate / ev[i].real - 1) < 1e-4
+
+
+def test_critical_friction_grows_linearly():
+    """mu = 181/500: double defective eigenvalue (Jordan block), amplitude ~ t, not exp(sigma t).
+
+    Linear growth gives envelope(2T)/envelope(T) -> 2 for every T; an exponential with any rate
+    would give e^{sigma T}, a ratio that changes with T.
+    """
+    model = friction_oscillator({"mu": 181 / 500})
+    sc = Scenario("crit", 400.0, initial_displacement_m={"x": 1e-3})
+    tr, _, _ = simulate(model, sc)
+    assert not tr.diverged
+    env = envelope(tr.t_s, np.abs(tr.dof("x")))
+    ratios = [env.at(2 * T) / env.at(T) for T in (50.0, 100.0, 200.0)]
+    for q in ratios:
+        assert abs(q - 2.0) < 0.02, ratios
+    # amplitude / t roughly constant over the second half
+    late = env.peak_t_s > 200
+    slope = env.peak_amplitude[late] / env.peak_t_s[late]
+    assert slope.std() / slope.mean() < 0.02
+
+
+def test_divergence_detected_and_stopped_without_overflow():
+    """Calibrated host (sigma = 12.8 1/s): stops at 1e6 x initial, time from the closed form."""
+    model = friction_oscillator(CALIBRATED)
+    sc = Scenario("div", 20.0, initial_displacement_m={"x": 1e-3})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tr, _, _ = simulate(model, sc, IntegratorOptions(divergence_factor=1e6))
+    assert tr.diverged and not tr.completed
+    assert tr.t_s[-1] < 2.0  # stopped soon after crossing, not integrated to 20 s
+    # reference crossing from the matrix exponential on a fine grid, same scaled norm
+    A, w = _A(model), tr.omega_ref_rad_per_s
+    t = np.linspace(0.9, 1.3, 4001)
+    z0 = np.r_[tr.q[0], tr.v[0]]
+    S = np.r_[1, 1, 1 / w, 1 / w]
+    Phi0 = expm(A * 0.9)
+    dA = expm(A * (t[1] - t[0]))
+    zs, z = [], Phi0 @ z0
+    for _ in t:
+        zs.append(np.linalg.norm(z * S))
+        z = dA @ z
+    t_ref = crossing_time(t, np.array(zs), 1e6 * np.linalg.norm(z0 * S))
+    dt = tr.t_s[1] - tr.t_s[0]
+    assert abs(tr.divergence_time_s - t_ref) < dt
+    assert np.all(np.isfinite(tr.q))
+
+
+def test_fast_divergence_chunks_never_overflow():
+    """A violently unstable system over a long horizon: the run stops, values stay finite."""
+    model = friction_oscillator({"mu": 5.0})
+    sc = Scenario("fast", 1e3, initial_displacement_m={"x": 1.0})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tr, _, _ = simulate(model, sc, IntegratorOptions(divergence_factor=1e6, samples_per_period=10))
+    assert tr.diverged
+    assert np.all(np.isfinite(tr.amplitude)) and tr.amplitude.max() < 1e6 * 1e3 * tr.amplitude0
+
+
+def test_time_varying_matches_scipy_dop853():
+    """ky(t) = 25 + 5 sin(2 pi t) at mu = 0.5 (seed): CasADi vs solve_ivp DOP853 rtol 1e-12."""
+    model = friction_oscillator({"mu": 0.5})
+    var = ParameterVariation("ky_N_per_m", "25 + 5*sin(2*pi*t)", "absolute")
+    sc = Scenario("ky", 10.0, (var,), initial_displacement_m={"x": 1e-3})
+    tr, _, _ = simulate(model, sc)
+
+    def rhs(t, z):
+        ky = 25 + 5 * np.sin(2 * np.pi * t)
+        K = np.array([[11 + 5, -5 + 0.5 * (ky + 5)], [-5, ky + 5]])
+        return np.r_[z[2:], -K @ z[:2]]
+
+    sol = solve_ivp(rhs, (0, 10), [1e-3, 0, 0, 0], method="DOP853", t_eval=tr.t_s, rtol=1e-12, atol=1e-16)
+    err = np.abs(tr.q - sol.y[:2].T).max() / np.abs(sol.y[:2]).max()
+    assert err < 1e-6, err
+    # the recorded parameter history is the expression
+    assert np.allclose(tr.extra["ky_N_per_m"], 25 + 5 * np.sin(2 * np.pi * tr.t_s))
+
+
+def test_factor_variation_scales_nominal():
+    """kind=factor: p(t) = r(t) * nominal; constant r = 1.25 on ky = 20 equals ky = 25 (LTI)."""
+    model = friction_oscillator({"mu": 0.5})
+    a, _, _ = simulate(model, Scenario("f", 5.0, (ParameterVariation("ky_N_per_m", "1.25", "factor"),)))
+    b, _, _ = simulate(model, Scenario("g", 5.0, parameters={"ky_N_per_m": 25.0}))
+    assert np.allclose(a.q, b.q, rtol=0, atol=1e-12)
+
+
+def test_summary_is_json():
+    model = friction_oscillator({"mu": 0.4})
+    sc = Scenario("s", 5.0, initial_displacement_m={"x": 1e-3})
+    tr, ta, sig = simulate(model, sc)
+    s = analyse("s", "host", tr, ta, sig).to_summary()
+    json.dumps(s)
+    for key in ("diverged", "divergence_time_s", "final_amplitude_ratio", "peak_amplitude_ratio", "growth_rate_per_s"):
+        assert key in s
+    assert s["diverged"] is False and s["divergence_time_s"] is None

@@ -1,0 +1,75 @@
+"""Time-domain verification with CasADi integrators (CVODES): linear models with time-varying
+parameters from expressions of t, the geometric nonlinear 2-DOF model, envelopes and divergence.
+"""
+
+from .envelope import Envelope, crossing_time, envelope, fit_growth_rate, peaks
+from .expressions import ExpressionError, expression_function, parse_expression
+from .integrate import (
+    IntegratorOptions,
+    Trajectory,
+    frozen_abscissa,
+    integrate_second_order,
+    parameter_history,
+    simulate,
+)
+from .nonlinear import GeometricOscillator, simulate_geometric
+from .result import RunResult, TimeDomainStudy, analyse, summary_time_domain
+from .scenarios import (
+    PRESETS,
+    ParameterVariation,
+    Scenario,
+    preset_expression,
+    preset_options,
+    seed_robustness_scenarios,
+)
+from .study import (
+    NO_TMD,
+    Design,
+    design_from_spec,
+    run_designs,
+    run_floquet_spec,
+    run_spec,
+    scenario_from_spec,
+    seed_baselines,
+    seed_robustness_study,
+    seed_tmd_design,
+)
+
+__all__ = [
+    "NO_TMD",
+    "PRESETS",
+    "Design",
+    "Envelope",
+    "ExpressionError",
+    "GeometricOscillator",
+    "IntegratorOptions",
+    "ParameterVariation",
+    "RunResult",
+    "Scenario",
+    "TimeDomainStudy",
+    "Trajectory",
+    "analyse",
+    "crossing_time",
+    "design_from_spec",
+    "envelope",
+    "expression_function",
+    "fit_growth_rate",
+    "frozen_abscissa",
+    "integrate_second_order",
+    "parameter_history",
+    "parse_expression",
+    "peaks",
+    "preset_expression",
+    "preset_options",
+    "run_designs",
+    "run_floquet_spec",
+    "run_spec",
+    "scenario_from_spec",
+    "seed_baselines",
+    "seed_robustness_scenarios",
+    "seed_robustness_study",
+    "seed_tmd_design",
+    "simulate",
+    "simulate_geometric",
+    "summary_time_domain",
+]
