@@ -1,0 +1,146 @@
+"""Common quadratic Lyapunov certificates (cvxpy + Clarabel) for arbitrarily fast drift."""
+
+from __future__ import annotations
+
+import json
+import pathlib
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from tmd_design.certificates import (
+    NOT_A_PROOF,
+    LMISettings,
+    certified_decay_rate,
+    drift_family,
+    lyapunov_certificate,
+    run_certificates,
+    solve_vertex_lmi,
+    widest_certified_interval,
+)
+from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.spec.certificates import CertificatesSpec
+
+W_REF = 2 * np.pi * 260.0
+KY = "ky_N_per_m"
+LOW_EDGE = {
+    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
+    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
+}
+SEED_DAMPED = {"mu": 0.2, "dx_N_s_per_m": 0.1, "dy_N_s_per_m": 0.1}
+
+
+@pytest.fixture(scope="module")
+def low_tmd():
+    m, k, d = tmd_si(0.05, 1.0, 0.1, 1.0, W_REF)
+    return with_tmds(friction_oscillator(LOW_EDGE), [TMDAttachment("t", "y", m, k, d)])
+
+
+def test_point_interval_recovers_frozen_decay_rate(low_tmd):
+    """On a near-point interval a Lyapunov P exists iff beta < -spectral abscissa (Lyapunov's theorem)."""
+    fam = drift_family(low_tmd, KY, {}, W_REF)
+    decay = -fam.spectral_abscissa(np.array([1.0]))[0] * W_REF
+    iv = (1.0 - 1e-7, 1.0 + 1e-7)
+    ok = lyapunov_certificate(low_tmd, KY, iv, {}, W_REF, 0.97 * decay)
+    assert ok.certified and ok.status == "optimal"
+    assert ok.p_min_eig > 0 and max(ok.vertex_margins) < 0
+    # Above the decay rate of the vertex itself no P can exist: rejection is necessary here.
+    bad = lyapunov_certificate(low_tmd, KY, iv, {}, W_REF, 1.03 * decay)
+    assert not bad.certified
+
+
+def test_returned_P_checked_independently(low_tmd):
+    """Re-solve with cvxpy and re-check the vertex inequalities with numpy (not the solver's word)."""
+    fam = drift_family(low_tmd, KY, {}, W_REF)
+    s = solve_vertex_lmi(fam, (0.95, 1.05), 0.0)
+    assert s.certified
+    assert s.p_condition < LMISettings().max_condition
+    assert all(m < 0 for m in s.vertex_margins)
+
+
+def test_lmi_bounded_by_frozen_time(low_tmd):
+    """A common P on [r1, r2] implies the frozen decay rate at each r: LMI rate <= frozen certificate."""
+    iv = (0.9, 1.1)
+    L = widest_certified_interval(low_tmd, KY, iv, {}, W_REF, settings=LMISettings(width_tolerance=5e-3))
+    frozen = certified_decay_rate(low_tmd, KY, iv, {}, W_REF)
+    assert L.interval_certified
+    assert 0 < L.interval_decay_rate_1_per_s <= frozen.decay_rate_1_per_s * (1 + 1e-9)
+    fam = drift_family(low_tmd, KY, {}, W_REF)
+    r = np.linspace(*L.widest_interval, 201)
+    assert fam.spectral_abscissa(r).max() < 0  # arbitrary-variation interval is frozen-stable too
+    assert 0.1 < L.widest_half_width < 0.16  # frozen widest is 0.155 (test_certificates)
+    summ = L.to_summary()
+    json.dumps(summ)
+    assert summ["solver"] == "CLARABEL" and summ["note"] == NOT_A_PROOF
+    assert sum(summ["status_counts"].values()) == summ["n_solves"] == len(L.solves)
+
+
+def _floquet_radius(A0: np.ndarray, A1: np.ndarray, eps: float, omega: float) -> float:
+    """Spectral radius of the monodromy matrix of z' = (A0 + (1 + eps sin(omega tau)) A1) z."""
+    n = A0.shape[0]
+    f = lambda t, z: ((A0 + (1 + eps * np.sin(omega * t)) * A1) @ z.reshape(n, n)).ravel()  # noqa: E731
+    sol = solve_ivp(f, (0.0, 2 * np.pi / omega), np.eye(n).ravel(), rtol=1e-10, atol=1e-12)
+    return float(np.abs(np.linalg.eigvals(sol.y[:, -1].reshape(n, n))).max())
+
+
+def test_seed_lmi_failure_is_genuine_parametric_resonance():
+    """Seed (mu 0.2, d 0.1): frozen-stable on [0.7, 1.3], LMI fails there, and Floquet shows why.
+
+    r(tau) = 1 + 0.3 sin(2 tau) (twice the nondimensional frequency 1.0 of the upper mode with
+    omega_ref = 5 rad/s) gives a monodromy spectral radius > 1 (parametric resonance): fast
+    variation really destabilises. Inside the LMI-certified interval the same resonant forcing
+    decays, at least as fast as the certified rate.
+    """
+    model = friction_oscillator(SEED_DAMPED)
+    fam = drift_family(model, KY, {}, 5.0)
+    frozen = certified_decay_rate(model, KY, (0.7, 1.3), {}, 5.0)
+    assert frozen.certified
+    L = widest_certified_interval(model, KY, (0.7, 1.3), {}, 5.0, settings=LMISettings(width_tolerance=2e-3))
+    assert not L.interval_certified
+    A0, A1 = fam.affine_state_matrix((0.7, 1.3))
+    assert _floquet_radius(A0, A1, 0.3, 2.0) > 1.05
+    w = L.widest_half_width
+    assert w is not None and 0.01 < w < 0.3
+    beta = L.widest_decay_rate_1_per_s / 5.0
+    rho = _floquet_radius(A0, A1, 0.98 * w, 2.0)
+    # V = z'Pz decays like exp(-2 beta tau): |z| <= sqrt(cond P) exp(-beta T) |z0|, with the
+    # spectral radius of M^k bounded accordingly; one period suffices for rho < 1 here.
+    assert rho < 1.0
+    assert rho <= np.exp(-beta * np.pi) * (1 + 1e-6)  # T = 2 pi / 2
+
+
+def test_refuses_non_affine_state_matrix():
+    model = friction_oscillator(SEED_DAMPED)
+    with pytest.raises(ValueError):
+        lyapunov_certificate(model, "m_kg", (0.9, 1.1), {}, 5.0)
+    with pytest.raises(ValueError, match="affine"):
+        widest_certified_interval(model, "alpha_deg", (0.9, 1.1), {}, 5.0)
+
+
+def test_run_certificates_summary_and_report(low_tmd, tmp_path: pathlib.Path):
+    spec = CertificatesSpec(interval=(0.9, 1.1), grid_points=2001, lmi={"width_tolerance": 1e-2})
+    res = run_certificates(low_tmd, spec, {}, W_REF)
+    summ = res.to_summary()
+    json.dumps(summ)
+    assert summ["frozen_time"]["certified"]
+    assert summ["arbitrary_variation"]["solver"] == "CLARABEL"
+    assert summ["arbitrary_variation"]["status_counts"]
+    md = res.report_markdown(tmp_path / "fig", "fig")
+    assert (tmp_path / "fig" / "certificates.png").stat().st_size > 1000
+    assert "fig/certificates.png" in md and "not a proof of instability" in md
+
+
+def test_spec_validation():
+    s = CertificatesSpec()
+    assert s.interval == (0.7, 1.3) and s.lmi.solver == "CLARABEL" and s.grid_points == 20001
+    with pytest.raises(ValueError):
+        CertificatesSpec(unknown=1)
+    with pytest.raises(ValueError):
+        CertificatesSpec(interval=(1.3, 0.7))
+    with pytest.raises(ValueError):
+        CertificatesSpec(interval=(-0.1, 1.3))
+    with pytest.raises(ValueError):
+        CertificatesSpec(lmi={"solver": "SCS"})
+    with pytest.raises(ValueError):
+        CertificatesSpec(lmi={"max_half_width": 1.0})

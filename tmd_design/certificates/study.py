@@ -1,0 +1,63 @@
+"""Run the certificates of a :class:`~tmd_design.spec.certificates.CertificatesSpec` on one design."""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Mapping
+from dataclasses import replace
+
+from ..models.base import SymbolicModel
+from ..progress import RunOptions, status
+from ..spec.certificates import CertificatesSpec
+from .interval import (
+    decay_rate_bisection,
+    drift_family,
+    grid_decay_rate,
+    prepare_interval,
+    widest_stable_half_width,
+)
+from .lmi import LMISettings, widest_certified_interval
+from .polynomial import drift_polynomial
+from .result import CertificatesResult
+
+
+def run_certificates(
+    model: SymbolicModel,
+    spec: CertificatesSpec,
+    values: Mapping[str, float] | None = None,
+    omega_ref_rad_per_s: float | None = None,
+    options: RunOptions = RunOptions(),
+) -> CertificatesResult:
+    """Frozen-time certificate (with grid reference and timing) and the LMI certificates.
+
+    ``spec.omega_ref_rad_per_s`` wins over ``omega_ref_rad_per_s`` (the problem's default).
+    """
+    w = spec.omega_ref_rad_per_s or omega_ref_rad_per_s
+    fam = drift_family(model, spec.drift_parameter, values, w)
+    status(f"certificates: frozen-time interval {spec.interval} of {spec.drift_parameter}", options)
+    t0 = time.perf_counter()
+    poly = drift_polynomial(fam)
+    frozen = decay_rate_bisection(prepare_interval(fam, spec.interval, poly), spec.decay_rate_rtol)
+    t_cert = time.perf_counter() - t0
+    t_grid = None
+    if spec.grid_points:
+        t0 = time.perf_counter()
+        frozen = replace(frozen, grid=grid_decay_rate(fam, spec.interval, spec.grid_points))
+        t_grid = time.perf_counter() - t0
+    widest = widest_stable_half_width(fam, spec.frozen_max_half_width, polynomial=poly)
+    lmi = None
+    if spec.lmi.enabled:
+        settings = LMISettings(
+            max_condition=spec.lmi.max_condition,
+            rtol_decay=spec.lmi.decay_rate_rtol,
+            width_tolerance=spec.lmi.width_tolerance,
+            max_half_width=spec.lmi.max_half_width,
+        )
+        lmi = widest_certified_interval(
+            model, spec.drift_parameter, spec.interval, values, fam.omega_ref_rad_per_s,
+            spec.lmi.min_decay_rate_1_per_s, settings, options,
+        )
+    return CertificatesResult(
+        frozen=frozen, lmi=lmi, frozen_widest_half_width=widest,
+        certificate_seconds=t_cert, grid_seconds=t_grid, frozen_max_half_width=spec.frozen_max_half_width,
+    )
