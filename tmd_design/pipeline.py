@@ -48,10 +48,20 @@ class ProblemResult:
         return next((r for k, _, r in self.sections if k == key), None)
 
 
-def check_names(problem: Problem, space: ParameterSpace, located: Located) -> None:
+def study_space(spec, host, space: ParameterSpace) -> ParameterSpace:
+    """The space a study runs on: the model's, or the host with the study's own TMDs."""
+    return space if spec.tmds is None else attach(host, list(spec.tmds), space.drift_target)
+
+
+def check_names(problem: Problem, host, space: ParameterSpace, located: Located) -> None:
     """Every parameter a study names must exist in the model (with a did-you-mean)."""
     errors = []
     for i, s in enumerate(problem.studies):
+        try:
+            sspace = study_space(s, host, space)
+        except ProblemError as exc:
+            errors.append(f"{located.where(('studies', i, 'tmds'))}: studies[{i}].tmds: {exc}")
+            continue
         pars = [(("studies", i, "parameter"), s.parameter)] if s.kind == "sweep" else [
             (("studies", i, ax, "parameter"), getattr(s, ax).parameter) for ax in ("x", "y")]
         sets = [(("studies", i, "set", k), k) for k in s.set]
@@ -59,7 +69,7 @@ def check_names(problem: Problem, space: ParameterSpace, located: Located) -> No
             sets += [(("studies", i, "overlays", j, "set", k), k) for j, ov in enumerate(s.overlays) for k in ov.set]
         for path, name in pars + sets:
             try:
-                space.check(name)
+                sspace.check(name)
             except KeyError as exc:
                 errors.append(f"{located.where(path)}: {'.'.join(str(p) for p in path)}: {exc.args[0]}")
     if errors:
@@ -108,7 +118,7 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) 
     t0 = time.perf_counter()
     host, drift_target = build_host(problem.model, base_dir)
     space = attach(host, list(problem.model.tmds), drift_target)
-    check_names(problem, space, located)
+    check_names(problem, host, space, located)
     r.timings["build_model"] = time.perf_counter() - t0
 
     if problem.calibration is not None:
@@ -129,8 +139,9 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) 
     if not r.failed:
         studies = []
         for spec in problem.studies:
+            sspace = study_space(spec, host, space)
             fn = run_sweep if spec.kind == "sweep" else run_map
-            args = (space, spec) if spec.kind == "sweep" else (space, spec, options)
+            args = (sspace, spec) if spec.kind == "sweep" else (sspace, spec, options)
             studies.append(r.step(f"study:{spec.name}", "", fn, *args))
     else:
         studies = []

@@ -7,6 +7,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from .base import Finite, Range, Strict
+from .model import TMDSpec
 
 ParameterName = Annotated[str, Field(min_length=1)]
 Overrides = dict[str, Finite]
@@ -29,6 +30,7 @@ class SweepSpec(Strict):
     label: str | None = None
     overlays: list[Overlay] = []
     description: str = ""
+    tmds: list[TMDSpec] | None = None  # None: the model's TMDs; a list (maybe empty) replaces them
     seed_critical_values: list[Finite] | None = None
     seed_source: str = ""
 
@@ -45,6 +47,7 @@ class MapSpec(Strict):
     x: Axis
     y: Axis
     set: Overrides = {}
+    tmds: list[TMDSpec] | None = None  # None: the model's TMDs; a list (maybe empty) replaces them
     description: str = ""
 
 

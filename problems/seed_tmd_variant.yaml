@@ -1,0 +1,60 @@
+# The low-k_y-edge calibration of the 260 Hz brake moan, on which the seed's TMD claims hold.
+#
+# Provenance: found while prototyping this project (issue 10) by fitting the 2-DOF model so that
+# the seed's TMD stability map and robustness curve come out; calibrated to the same measured mode
+# (growth rate +12.8 1/s at 260 Hz, m = 1 kg). It sits BELOW the frequency crossing of the two
+# natural frequencies (k_y a little below k_x, light damping d = 26.79 N s/m, about 0.82 % modal
+# damping at 260 Hz), whereas problems/brake_moan_260hz.yaml (the seed's ratios 11:20:10 scaled)
+# sits above it. On this edge a TMD tuned to the unstable frequency stabilises the moan.
+name: seed_tmd_variant
+description: >
+  The seed's TMD study on the low-k_y-edge model: its TMD map (mass ratio 1-15 % x damping ratio
+  1-30 % at tuning ratio 1), its robustness sweep of the k_y drift factor over [0.7, 1.3] with and
+  without the 5 % / 10 % TMD, and the three time-domain drift scenarios.
+model:
+  family: friction_2dof
+  normal_force: springs
+  parameters:
+    m_kg: 1.0
+    kx_N_per_m: 2367975.026
+    ky_N_per_m: 2215240.636
+    kc_N_per_m: 753252.8556
+    alpha_deg: 45.0
+    mu: 0.1587894052
+    dx_N_s_per_m: 26.79150215
+    dy_N_s_per_m: 26.79150215
+studies:
+  - kind: map
+    name: tmd_map_tuning_1
+    description: >
+      The seed's TMD stability map: spectral abscissa over TMD mass ratio and damping ratio, TMD
+      on y tuned to 260 Hz (tuning ratio 1). The seed: unstable below about 2-2.5 % mass, stable
+      beyond; recommended 5 % mass with 10-15 % damping.
+    tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
+    x: {parameter: tmd1_mass_ratio, range: [0.01, 0.15], points: 71}
+    y: {parameter: tmd1_damping_ratio, range: [0.01, 0.30], points: 59}
+  - kind: sweep
+    name: drift_no_tmd
+    description: Robustness sweep without TMD (the seed's red curve, peak about 35 1/s).
+    tmds: []
+    parameter: ky_drift
+    range: [0.7, 1.3]
+    points: 601
+  - kind: sweep
+    name: drift_seed_tmd
+    description: Robustness sweep with the seed's 5 % / 10 % TMD tuned to 260 Hz (the seed's green curve; residual instability above about 1.1).
+    tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
+    parameter: ky_drift
+    range: [0.7, 1.3]
+    points: 601
+time_domain:
+  designs:
+    - name: seed_tmd
+      tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
+  runs:
+    - {name: constant_sinusoidal, duration_s: 4.0, initial_displacement_m: {y: 0.001},
+       variations: [{parameter: ky_N_per_m, preset: constant_sinusoidal}], designs: [no_tmd, seed_tmd]}
+    - {name: progressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
+       variations: [{parameter: ky_N_per_m, preset: progressive}], designs: [no_tmd, seed_tmd]}
+    - {name: progressive_regressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
+       variations: [{parameter: ky_N_per_m, preset: progressive_regressive}], designs: [no_tmd, seed_tmd]}
