@@ -47,6 +47,21 @@ studies:
     parameter: ky_drift
     range: [0.7, 1.3]
     points: 601
+  - kind: monte_carlo
+    name: scatter_seed_tmd
+    description: >
+      Probability of instability with the seed's 5 % / 10 % TMD under scatter: drift factor uniform
+      on [0.7, 1.3], friction normal (mean 0.1588, std 0.01), TMD tuning ratio normal (1, 0.02),
+      TMD damping ratio lognormal (0.1, 0.02); against the bare host (no TMD).
+    tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
+    samples: 20000
+    seed: 1
+    parameters:
+      - {parameter: ky_drift, distribution: uniform, low: 0.7, high: 1.3}
+      - {parameter: mu, distribution: normal, mean: 0.1587894052, std: 0.01}
+      - {parameter: tmd1_tuning_ratio, distribution: normal, mean: 1.0, std: 0.02}
+      - {parameter: tmd1_damping_ratio, distribution: lognormal, mean: 0.1, std: 0.02}
+    executor: {kind: serial}
 time_domain:
   designs:
     - name: seed_tmd
@@ -58,3 +73,4 @@ time_domain:
        variations: [{parameter: ky_N_per_m, preset: progressive}], designs: [no_tmd, seed_tmd]}
     - {name: progressive_regressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
        variations: [{parameter: ky_N_per_m, preset: progressive_regressive}], designs: [no_tmd, seed_tmd]}
+# Probability of instability under scatter (issue 11): drift, friction and TMD tolerances.

@@ -73,7 +73,7 @@ def test_nan_is_refused(tmp_path):
 
 def test_misspelt_study_kind_suggests_the_right_one(tmp_path):
     msg = error_of(GOOD.replace("kind: sweep", "kind: swep"), tmp_path)
-    assert "studies[0].kind: expected one of sweep, map; found 'swep'; did you mean 'sweep'?" in msg
+    assert "studies[0].kind: expected one of sweep, map, monte_carlo; found 'swep'; did you mean 'sweep'?" in msg
 
 
 def test_unknown_sweep_parameter_is_caught_before_running(tmp_path):

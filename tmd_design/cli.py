@@ -26,6 +26,8 @@ def _problem_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("results"), help="results root folder (default: results)")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
     p.add_argument("--validate", action="store_true", help="check the problem file(s) without running")
+    p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                   help="run Monte Carlo studies on this Dask distributed scheduler (overrides the YAML)")
     return p
 
 
@@ -44,7 +46,7 @@ def run_one(path: Path, args: argparse.Namespace) -> int:
             if not args.quiet:
                 print(f"{path}: valid", file=sys.stderr)
             return EXIT_OK
-        result = run(problem, located, options)
+        result = run(problem, located, options, executor=args.executor)
     except ProblemError as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_INPUT
@@ -64,9 +66,18 @@ def main(argv: list[str] | None = None) -> int:
 
         return main_identify(argv[1:])
     args = _problem_parser().parse_args(argv)
+    args.executor = None
+    if args.scheduler:
+        from .executors import make_executor
+
+        args.executor = make_executor("dask", scheduler=args.scheduler)
     codes = []
-    for path in args.problems:
-        codes.append(run_one(path, args))
+    try:
+        for path in args.problems:
+            codes.append(run_one(path, args))
+    finally:
+        if args.executor is not None:
+            args.executor.close()
     if len(codes) > 1:
         failed = [str(p) for p, c in zip(args.problems, codes) if c != EXIT_OK]
         print(f"{len(codes) - len(failed)} of {len(codes)} problems succeeded" +

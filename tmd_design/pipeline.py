@@ -50,7 +50,21 @@ class ProblemResult:
 
 def study_space(spec, host, space: ParameterSpace) -> ParameterSpace:
     """The space a study runs on: the model's, or the host with the study's own TMDs."""
-    return space if spec.tmds is None else attach(host, list(spec.tmds), space.drift_target)
+    tmds = getattr(spec, "tmds", None)
+    return space if tmds is None else attach(host, list(tmds), space.drift_target)
+
+
+def _study_names(i: int, s) -> list[tuple[tuple, str]]:
+    """(key path, parameter name) of every parameter a study refers to."""
+    if s.kind == "monte_carlo":
+        out = [(("studies", i, "parameters", j, "parameter"), u.parameter) for j, u in enumerate(s.parameters)]
+        out += [(("studies", i, "designs", d, k), k) for d, ov in s.designs.items() for k in ov]
+    elif s.kind == "sweep":
+        out = [(("studies", i, "parameter"), s.parameter)]
+        out += [(("studies", i, "overlays", j, "set", k), k) for j, ov in enumerate(s.overlays) for k in ov.set]
+    else:
+        out = [(("studies", i, ax, "parameter"), getattr(s, ax).parameter) for ax in ("x", "y")]
+    return out + [(("studies", i, "set", k), k) for k in s.set]
 
 
 def check_names(problem: Problem, host, space: ParameterSpace, located: Located) -> None:
@@ -62,12 +76,7 @@ def check_names(problem: Problem, host, space: ParameterSpace, located: Located)
         except ProblemError as exc:
             errors.append(f"{located.where(('studies', i, 'tmds'))}: studies[{i}].tmds: {exc}")
             continue
-        pars = [(("studies", i, "parameter"), s.parameter)] if s.kind == "sweep" else [
-            (("studies", i, ax, "parameter"), getattr(s, ax).parameter) for ax in ("x", "y")]
-        sets = [(("studies", i, "set", k), k) for k in s.set]
-        if s.kind == "sweep":
-            sets += [(("studies", i, "overlays", j, "set", k), k) for j, ov in enumerate(s.overlays) for k in ov.set]
-        for path, name in pars + sets:
+        for path, name in _study_names(i, s):
             try:
                 sspace.check(name)
             except KeyError as exc:
@@ -110,8 +119,11 @@ def _identify(problem: Problem, base_dir: Path):
         raise ProblemError(f"calibration.target.signal: {exc}") from None
 
 
-def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) -> ProblemResult:
-    """Build the model and run every section of ``problem`` in pipeline order."""
+def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), executor=None) -> ProblemResult:
+    """Build the model and run every section of ``problem`` in pipeline order.
+
+    ``executor`` (see :mod:`tmd_design.executors`) overrides the executors named in the problem.
+    """
     name = problem.name or Path(located.source).stem
     base_dir = Path(located.source).resolve().parent
     r = _Run(name, options)
@@ -136,15 +148,15 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) 
             host = dataclasses.replace(host, nominal=cal.calibrated_nominal)
             space = attach(host, list(problem.model.tmds), drift_target)
 
+    studies: dict[int, Any] = {}
     if not r.failed:
-        studies = []
-        for spec in problem.studies:
+        for i, spec in enumerate(problem.studies):
+            if spec.kind == "monte_carlo":
+                continue  # after the design, so the optimised TMD can be compared
             sspace = study_space(spec, host, space)
             fn = run_sweep if spec.kind == "sweep" else run_map
             args = (sspace, spec) if spec.kind == "sweep" else (sspace, spec, options)
-            studies.append(r.step(f"study:{spec.name}", "", fn, *args))
-    else:
-        studies = []
+            studies[i] = r.step(f"study:{spec.name}", "", fn, *args)
 
     designs = _named_designs(space)
     if problem.time_domain is not None and not r.failed:
@@ -152,12 +164,26 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions()) 
     if problem.floquet and not r.failed:
         r.step("floquet", "Periodic drift: Floquet analysis", _floquet, problem, host, designs, options)
 
+    if not r.failed:
+        for i, spec in enumerate(problem.studies):
+            if spec.kind == "monte_carlo":
+                studies[i] = r.step(f"study:{spec.name}", "", _monte_carlo, spec, host, space, options, executor)
+
     if problem.nondimensional is not None and not r.failed:
         r.step("nondimensional", "Nondimensional form and Pi groups", _nondimensional, problem, space, options, name)
 
-    return ProblemResult(name=name, problem=problem, source=located.source, space=space, studies=tuple(studies),
+    return ProblemResult(name=name, problem=problem, source=located.source, space=space,
+                         studies=tuple(studies[i] for i in sorted(studies)),
                          sections=tuple(r.sections), status="failed" if r.failed else "ok",
                          messages=tuple(r.messages), timings_s=r.timings)
+
+
+def _monte_carlo(spec, host, space: ParameterSpace, options: RunOptions, executor):
+    from .montecarlo import run_monte_carlo
+
+    sspace = study_space(spec, host, space)
+    bare = attach(host, [], space.drift_target) if sspace.tmds else None
+    return run_monte_carlo(sspace, spec, options, designs=None, executor=executor, host_space=bare)
 
 
 def _named_designs(space: ParameterSpace) -> dict:

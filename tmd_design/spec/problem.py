@@ -53,6 +53,8 @@ def physics_errors(problem: Problem) -> list[tuple[tuple, str]]:
     for i, s in enumerate(problem.studies):
         if names.count(s.name) > 1:
             out.append((("studies", i, "name"), f"study name '{s.name}' is used more than once"))
+        if s.kind == "monte_carlo":
+            continue
         ranges = [(("studies", i, "range"), s.parameter, s.range)] if s.kind == "sweep" else [
             (("studies", i, ax, "range"), getattr(s, ax).parameter, getattr(s, ax).range) for ax in ("x", "y")]
         for path, par, (lo, hi) in ranges:

@@ -8,6 +8,7 @@ from pydantic import Field
 
 from .base import Finite, Range, Strict
 from .model import TMDSpec
+from .montecarlo import MonteCarloSpec
 
 ParameterName = Annotated[str, Field(min_length=1)]
 Overrides = dict[str, Finite]
@@ -51,4 +52,4 @@ class MapSpec(Strict):
     description: str = ""
 
 
-StudySpec = Annotated[SweepSpec | MapSpec, Field(discriminator="kind")]
+StudySpec = Annotated[SweepSpec | MapSpec | MonteCarloSpec, Field(discriminator="kind")]

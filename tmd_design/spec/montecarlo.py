@@ -1,0 +1,132 @@
+"""The YAML ``monte_carlo`` study: scattered parameters, sample count and seed, executor.
+
+Distribution parameters are in the units of the parameter (``ky_N_per_m`` in N/m, ratios and
+``ky_drift`` dimensionless). ``relative: true`` makes the sample a factor on each design's own
+value of the parameter (a manufacturing tolerance: ``tmd1_tuning_ratio`` normal with mean 1,
+std 0.02 scatters every design's tuning by 2 %); otherwise the sample replaces the value.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+import numpy as np
+from pydantic import Field, model_validator
+
+from .model import TMDSpec
+from .base import Finite, Positive, Strict
+
+ParameterName = Annotated[str, Field(min_length=1)]
+Overrides = dict[str, Finite]
+
+
+class _Uncertain(Strict):
+    parameter: ParameterName
+    relative: bool = False
+
+
+class UniformSpec(_Uncertain):
+    """Uniform on [low, high]."""
+
+    distribution: Literal["uniform"]
+    low: Finite
+    high: Finite
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "UniformSpec":
+        if not self.low < self.high:
+            raise ValueError(f"uniform '{self.parameter}': expected low < high, found low = {self.low}, high = {self.high}")
+        return self
+
+
+class NormalSpec(_Uncertain):
+    """Normal with the given mean and standard deviation."""
+
+    distribution: Literal["normal"]
+    mean: Finite
+    std: Positive
+
+
+class LognormalSpec(_Uncertain):
+    """Lognormal with the given mean and standard deviation of the parameter itself (not of its
+    logarithm); always positive."""
+
+    distribution: Literal["lognormal"]
+    mean: Positive
+    std: Positive
+
+
+UncertainParameter = Annotated[UniformSpec | NormalSpec | LognormalSpec, Field(discriminator="distribution")]
+
+
+class ExecutorSpec(Strict):
+    """Where the samples are evaluated. ``processes`` with no ``workers``: one per core. ``dask``
+    with no ``scheduler``: a LocalCluster of ``workers`` processes started for the run."""
+
+    kind: Literal["serial", "processes", "dask"] = "processes"
+    workers: Annotated[int, Field(ge=1, le=4096)] | None = None
+    scheduler: Annotated[str, Field(pattern=r"^(tcp|tls|inproc|ucx)://\S+$")] | None = None
+
+    @model_validator(mode="after")
+    def _scheduler_needs_dask(self) -> "ExecutorSpec":
+        if self.scheduler is not None and self.kind != "dask":
+            raise ValueError(f"scheduler is only used with kind: dask (found kind: {self.kind})")
+        return self
+
+
+class MonteCarloSpec(Strict):
+    """Probability of instability under parameter scatter, for one or more designs.
+
+    ``designs`` maps a name to parameter overrides (e.g. TMD ratios through the virtual names
+    ``tmd1_mass_ratio`` ...); with none, the model as specified is the only design. ``set`` applies
+    to every design. ``correlation`` (optional) is the correlation matrix of the parameters in the
+    order listed, imposed through a Gaussian copula.
+    """
+
+    kind: Literal["monte_carlo"]
+    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    samples: Annotated[int, Field(ge=10, le=100_000_000)] = 10000
+    seed: Annotated[int, Field(ge=0)] = 0
+    parameters: Annotated[list[UncertainParameter], Field(min_length=1)]
+    correlation: list[list[Finite]] | None = None
+    set: Overrides = {}
+    designs: dict[str, Overrides] = {}
+    tmds: list[TMDSpec] | None = None  # None: the model's TMDs; a list (maybe empty) replaces them
+    confidence: Annotated[float, Field(gt=0.5, lt=1.0)] = 0.95
+    interval: Literal["wilson", "clopper_pearson"] = "wilson"
+    executor: ExecutorSpec | None = None
+    chunk_size: Annotated[int, Field(ge=16, le=1_000_000)] = 4096
+    histogram_bins: Annotated[int, Field(ge=5, le=1000)] = 60
+    description: str = ""
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "MonteCarloSpec":
+        names = [p.parameter for p in self.parameters]
+        dup = sorted({n for n in names if names.count(n) > 1})
+        if dup:
+            raise ValueError(f"parameters scattered more than once: {', '.join(dup)}")
+        if self.correlation is not None:
+            check_correlation(self.correlation, len(names))
+        return self
+
+    def correlation_matrix(self) -> np.ndarray:
+        n = len(self.parameters)
+        return np.eye(n) if self.correlation is None else np.array(self.correlation, dtype=float)
+
+
+def check_correlation(R: list[list[float]] | np.ndarray, n: int, tol: float = 1e-10) -> None:
+    """ValueError unless ``R`` is an n x n symmetric positive-definite matrix with unit diagonal."""
+    rows = [len(r) for r in R] if not isinstance(R, np.ndarray) else [R.shape[-1]] * R.shape[0]
+    if len(rows) != n or any(k != n for k in rows):
+        raise ValueError(f"correlation must be {n} x {n} (one row and column per parameter), found rows of lengths {rows}")
+    A = np.asarray(R, dtype=float)
+    if not np.allclose(np.diag(A), 1.0, rtol=0, atol=tol):
+        raise ValueError(f"correlation must have a unit diagonal, found {np.diag(A).tolist()}")
+    if not np.allclose(A, A.T, rtol=0, atol=tol):
+        i, j = np.unravel_index(np.argmax(np.abs(A - A.T)), A.shape)
+        raise ValueError(f"correlation must be symmetric: entry [{i}][{j}] = {A[i, j]} but [{j}][{i}] = {A[j, i]}")
+    if np.any(np.abs(A) > 1.0):
+        raise ValueError("correlation entries must lie in [-1, 1]")
+    smallest = float(np.linalg.eigvalsh(A).min())
+    if smallest <= tol:
+        raise ValueError(f"correlation must be positive definite; its smallest eigenvalue is {smallest:.3g}")
