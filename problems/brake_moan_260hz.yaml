@@ -34,3 +34,22 @@ studies:
     parameter: ky_drift
     range: [0.7, 1.3]
     points: 601
+# Robust TMD design on the calibrated model: the TMD (on y) whose worst growth rate over the
+# stiffness drift r in [0.7, 1.3] (ky = r ky_calibrated, as in the seed's robustness study) is
+# smallest, and the lightest TMD that keeps every drift and tolerance scenario decaying at
+# >= 1 1/s. Manufacturing tolerances (tuning +-2 %, damping +-20 %) are scenarios too.
+design:
+  objective: [min_max_growth, min_mass]
+  margin_per_s: 1.0
+  reference_frequency_hz: 260.0
+  tmds:
+    - {name: tmd1, dof: y, mass_ratio: [0.01, 0.15], tuning_ratio: [0.5, 2.0], damping_ratio: [0.01, 0.30]}
+  uncertain:
+    - {parameter: ky_drift, range: [0.7, 1.3], samples: 21, sampling: chebyshev}
+  tolerances: {tuning_ratio: 0.02, damping_ratio: 0.20}
+  verification: {dense_points: 2001}
+  multistart: 3
+  baselines: {grid_resolution: 21, differential_evolution: true}
+certificates:
+  drift_parameter: ky_N_per_m
+  interval: [0.7, 1.3]

@@ -10,7 +10,8 @@ from pathlib import Path
 from typing import Any, Protocol
 
 from .build import attach, build_host, host_values, tmd_attachments
-from .parameters import ParameterSpace
+from .models import with_tmds
+from .parameters import ParameterSpace, TMDReference
 from .progress import RunOptions, status
 from .spec.loader import Located, ProblemError
 from .spec.problem import Problem
@@ -158,18 +159,32 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
             args = (sspace, spec) if spec.kind == "sweep" else (sspace, spec, options)
             studies[i] = r.step(f"study:{spec.name}", "", fn, *args)
 
+    stop = r.failed  # a failed calibration leaves no model to work on; a failed design still informs
     designs = _named_designs(space)
-    if problem.time_domain is not None and not r.failed:
+    if problem.design is not None and not stop:
+        section = r.step("design", "Robust TMD design", _design, problem, host, options)
+        for res in section.results:
+            if not res.verified:
+                r.fail(f"design {res.objective}: the optimum was NOT verified (IPOPT {res.solver_status}); "
+                       f"dense worst case {res.worst_case_growth_rate:.4g} 1/s")
+            elif not res.feasible:
+                r.fail(f"design {res.objective}: no design within the bounds meets spectral abscissa <= "
+                       f"-{res.margin_per_s:g} 1/s in every scenario; best found {res.worst_case_growth_rate:.4g} 1/s")
+        designs.update(_designs_from(section, host, problem))
+    if problem.certificates is not None and problem.certificates.enabled and not stop:
+        r.step("certificates", "Stability certificates", _certificates, problem, host, space, designs, options)
+    if not stop and (problem.time_domain is not None or problem.design is not None):
         r.step("time_domain", "Time-domain verification", _time_domain, problem, host, designs, options)
-    if problem.floquet and not r.failed:
+    if problem.floquet and not stop:
         r.step("floquet", "Periodic drift: Floquet analysis", _floquet, problem, host, designs, options)
 
-    if not r.failed:
+    if not stop:
         for i, spec in enumerate(problem.studies):
             if spec.kind == "monte_carlo":
-                studies[i] = r.step(f"study:{spec.name}", "", _monte_carlo, spec, host, space, options, executor)
+                studies[i] = r.step(f"study:{spec.name}", "", _monte_carlo, spec, host, space, designs, options,
+                                    executor)
 
-    if problem.nondimensional is not None and not r.failed:
+    if problem.nondimensional is not None and not stop:
         r.step("nondimensional", "Nondimensional form and Pi groups", _nondimensional, problem, space, options, name)
 
     return ProblemResult(name=name, problem=problem, source=located.source, space=space,
@@ -178,12 +193,104 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
                          messages=tuple(r.messages), timings_s=r.timings)
 
 
-def _monte_carlo(spec, host, space: ParameterSpace, options: RunOptions, executor):
+def _monte_carlo(spec, host, space: ParameterSpace, designs: dict, options: RunOptions, executor):
+    """Monte Carlo on the study's model, plus every named TMD design (optimised, seed) when the
+    study does not list its own designs; scattered TMD parameters apply to designs with that TMD."""
     from .montecarlo import run_monte_carlo
 
     sspace = study_space(spec, host, space)
-    bare = attach(host, [], space.drift_target) if sspace.tmds else None
-    return run_monte_carlo(sspace, spec, options, designs=None, executor=executor, host_space=bare)
+    bare = attach(host, [], space.drift_target)
+    cases = None
+    if not spec.designs and designs:
+        cases = {"as specified": {}} if sspace.tmds else {}
+        for name, d in designs.items():
+            if d.tmds:
+                cases[name] = (ParameterSpace(with_tmds(host, list(d.tmds)), _refs(host, d, problem_ref(sspace, designs)),
+                                              space.drift_target), {})
+    return run_monte_carlo(sspace, spec, options, designs=cases, executor=executor,
+                           host_space=bare if (sspace.tmds or cases) else None)
+
+
+def problem_ref(space: ParameterSpace, designs: dict) -> float | None:
+    """Reference frequency [rad/s] for TMD ratios of named designs: that of the space's TMDs."""
+    return space.tmds[0].omega_ref_rad_per_s if space.tmds else None
+
+
+def _refs(host, design, omega_ref: float | None):
+    """Ratio references for a named design's TMDs (ratios relative to their own frequency if unknown)."""
+    import math
+
+    from .models import host_mass
+
+    out = []
+    for t in design.tmds:
+        w = omega_ref if omega_ref else math.sqrt(t.k_N_per_m / t.m_kg)
+        out.append(TMDReference(t.name, t.dof, host_mass(host, t.dof), w))
+    return tuple(out)
+
+
+def reference_omega(problem: Problem, space: ParameterSpace) -> float:
+    """Reference frequency [rad/s]: the design's, else the calibration target's, else the dominant mode's."""
+    import math
+
+    import numpy as np
+
+    from .stability import modes
+
+    if problem.design is not None:
+        return 2 * math.pi * problem.design.reference_frequency_hz
+    if problem.calibration is not None and problem.calibration.target.frequency_hz:
+        return 2 * math.pi * problem.calibration.target.frequency_hz
+    md = modes(np.array(space.model.state_function(space.model.parameter_vector())))
+    return float(md.omega_rad_per_s[md.dominant]) or float(np.max(md.omega_rad_per_s))
+
+
+def _design(problem: Problem, host, options: RunOptions):
+    from .design import design_tmd_all
+    from .sections import DesignSection
+
+    try:
+        return DesignSection(design_tmd_all(host, problem.design, options))
+    except (KeyError, ValueError) as exc:
+        raise ProblemError(f"design: {exc.args[0] if exc.args else exc}") from None
+
+
+def _designs_from(section, host, problem: Problem) -> dict:
+    """Named SI designs for later stages: ``optimised`` (first objective), every objective by its
+    name, and ``seed_tmd`` (5 % mass, tuning ratio 1, 10 % damping at the reference frequency)."""
+    import math
+
+    from .models import TMDAttachment, host_mass, tmd_si
+    from .timedomain.study import Design
+
+    def design(name, variables):
+        return Design(name, tuple(TMDAttachment(v["name"], v["dof"], v["m_kg"], v["k_N_per_m"], v["d_N_s_per_m"])
+                                  for v in variables))
+
+    out = {"optimised": design("optimised", section.primary.variables)}
+    for res in section.results:
+        out[res.objective] = design(res.objective, res.variables)
+    dof = problem.design.tmds[0].dof
+    w = 2 * math.pi * problem.design.reference_frequency_hz
+    m, k, d = tmd_si(0.05, 1.0, 0.10, host_mass(host, dof), w)
+    out["seed_tmd"] = Design("seed_tmd", (TMDAttachment(problem.design.tmds[0].name, dof, m, k, d),))
+    return out
+
+
+def _certificates(problem: Problem, host, space: ParameterSpace, designs: dict, options: RunOptions):
+    from .certificates import run_certificates
+    from .sections import CertificatesSection
+
+    w = reference_omega(problem, space)
+    chosen = ["no_tmd"] + [n for n in ("optimised", "min_mass", "seed_tmd", "model_tmds") if n in designs]
+    entries = []
+    for name in chosen:
+        model = host if name == "no_tmd" else with_tmds(host, list(designs[name].tmds))
+        try:
+            entries.append((name, run_certificates(model, problem.certificates, None, w, options)))
+        except (KeyError, ValueError) as exc:
+            raise ProblemError(f"certificates ({name}): {exc.args[0] if exc.args else exc}") from None
+    return CertificatesSection(tuple(entries))
 
 
 def _named_designs(space: ParameterSpace) -> dict:
@@ -195,12 +302,21 @@ def _named_designs(space: ParameterSpace) -> dict:
 
 
 def _time_domain(problem: Problem, host, designs: dict, options: RunOptions):
-    from .timedomain.study import run_spec
+    """The problem's runs; with a design and no runs of its own, the seed's three drift scenarios
+    for no TMD, the seed's TMD and the optimised design."""
+    from .timedomain.study import Design, run_spec, seed_robustness_study
 
     try:
+        if problem.time_domain is None:
+            chosen = [Design("no_tmd")] + [designs[n] for n in ("seed_tmd", "optimised") if n in designs]
+            return seed_robustness_study(host, chosen, space_drift_parameter(host), options)
         return run_spec(problem.time_domain, host, designs, options)
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"time_domain: {exc.args[0] if exc.args else exc}") from None
+
+
+def space_drift_parameter(host) -> str:
+    return "ky_N_per_m" if "ky_N_per_m" in host.parameter_names else "stiffness_scale"
 
 
 def _floquet(problem: Problem, host, designs: dict, options: RunOptions):

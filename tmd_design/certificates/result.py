@@ -271,14 +271,15 @@ class CertificatesResult:
         fig.savefig(path, dpi=120)
         plt.close(fig)
 
-    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
-        """Markdown section; writes ``certificates.png`` into ``fig_dir``."""
+    def report_markdown(self, fig_dir: pathlib.Path, rel: str, stem: str = "certificates",
+                        title: str = "## Stability certificates") -> str:
+        """Markdown section; writes ``{stem}.png`` into ``fig_dir``."""
         fig_dir = pathlib.Path(fig_dir)
         fig_dir.mkdir(parents=True, exist_ok=True)
-        self.plot(fig_dir / "certificates.png")
+        self.plot(fig_dir / f"{stem}.png")
         f = self.frozen
         lo, hi = f.interval
-        lines = ["## Stability certificates", ""]
+        lines = [title, ""]
         lines.append(
             f"Drift: {f.parameter} = r x nominal, r in [{lo:g}, {hi:g}]; nondimensional time with "
             f"omega_ref = {f.omega_ref_rad_per_s:.6g} rad/s."
@@ -327,5 +328,5 @@ class CertificatesResult:
             counts = ", ".join(f"{k}: {v}" for k, v in L.statuses.items())
             lines.append(f"  Solver statuses ({len(L.solves)} solves): {counts}; every P checked with eigvalsh.")
             lines.append(f"  {NOT_A_PROOF}")
-        lines += ["", f"![certificates]({rel}/certificates.png)", ""]
+        lines += ["", f"![certificates]({rel}/{stem}.png)", ""]
         return "\n".join(lines)

@@ -101,6 +101,20 @@ def _score(ev: Evaluator, worst: np.ndarray, X: np.ndarray, objective: str, marg
     return mass + np.maximum(worst + margin_per_s, 0.0)  # 1 per 1/s of violation: dominates any mass gain
 
 
+def grid_evaluate(ev: Evaluator, scen: ScenarioSet, resolution: int) -> tuple[np.ndarray, np.ndarray]:
+    """All grid designs (uniform, ``resolution`` per free variable) and their worst cases [1/s]."""
+    sp = ev.space
+    axes_x = [np.linspace(lo, hi, resolution) for lo, hi in zip(sp.lower[sp.free], sp.upper[sp.free])]
+    mesh = np.stack(np.meshgrid(*axes_x, indexing="ij"), axis=-1).reshape(-1, len(axes_x))
+    X = sp.expand(mesh)
+    return X, ev.worst(X, scen)
+
+
+def grid_pick(ev, X, worst, objective: str, margin_per_s: float) -> int:
+    """Index of the best grid design for the objective (min_mass: lightest feasible, else least bad)."""
+    return int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
+
+
 def grid(
     ev: Evaluator,
     scen: ScenarioSet,
@@ -113,11 +127,7 @@ def grid(
 ) -> BaselineResult:
     """Brute-force grid over the free variables (``resolution`` points each, uniform)."""
     t0 = time.perf_counter()
-    sp = ev.space
-    axes_x = [np.linspace(lo, hi, resolution) for lo, hi in zip(sp.lower[sp.free], sp.upper[sp.free])]
-    mesh = np.stack(np.meshgrid(*axes_x, indexing="ij"), axis=-1).reshape(-1, len(axes_x))
-    X = sp.expand(mesh)
-    worst = ev.worst(X, scen)
+    X, worst = grid_evaluate(ev, scen, resolution)
     best = int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
     name = "grid" if resolution is None else f"grid_{resolution}"
     return _from_verification(name, ev, X[best], scen, axes, corners, counts, t0,
@@ -136,7 +146,7 @@ def de(
     popsize: int = 15,
     maxiter: int = 300,
     tol: float = 1e-8,
-    atol_per_s: float = 1e-4,
+    atol_per_s: float = 1e-5,
 ) -> BaselineResult:
     """scipy differential_evolution (best1bin, deferred updating, vectorized, no polish)."""
     t0 = time.perf_counter()
@@ -147,12 +157,18 @@ def de(
         X = sp.expand(np.atleast_2d(U.T))
         return _score(ev, ev.worst(X, scen), X, objective, margin_per_s)
 
+    history: list[tuple[float, float]] = []  # (elapsed s, best score) per generation
+
+    def callback(intermediate_result) -> None:
+        history.append((time.perf_counter() - t0, float(intermediate_result.fun)))
+
     res = differential_evolution(
         fun, bounds, seed=seed, popsize=popsize, maxiter=maxiter, tol=tol, atol=atol_per_s,
-        polish=False, vectorized=True, updating="deferred",
+        polish=False, vectorized=True, updating="deferred", callback=callback,
     )
     x = sp.expand(res.x)
     settings = {"seed": seed, "popsize": popsize, "maxiter": maxiter, "tol": tol, "atol": atol_per_s,
                 "strategy": "best1bin", "polish": False, "nfev": int(res.nfev), "nit": int(res.nit),
-                "message": str(res.message), "scenarios": len(scen)}
+                "message": str(res.message), "scenarios": len(scen),
+                "history_time_s": [h[0] for h in history], "history_best": [h[1] for h in history]}
     return _from_verification("differential_evolution", ev, x, scen, axes, corners, counts, t0, settings)

@@ -192,6 +192,8 @@ class FormulationOptions:
     tol: float = 1e-9
     acceptable_tol: float = 1e-6
     feasibility_tol: float = 1e-7
+    graph: str = "SX"
+    mu_strategy: str = "adaptive"
 
 
 @dataclass(frozen=True)
@@ -267,16 +269,21 @@ class EpigraphProblem:
         )
         G = ca.Function("scenario", [u, z, fac, data], [g1])
 
-        U = ca.SX.sym("u", free.size)
-        Z = ca.SX.sym("z")
-        F = ca.SX.sym("F", 2 * nf, self.n_slots)
-        P = ca.SX.sym("P", n_data, self.n_slots)
-        wts = ca.SX.sym("weights", 2)
+        # The whole NLP: either the SX expansion of the mapped scenario function, or an MX graph
+        # calling the (SX, exactly differentiated) map, which builds several times faster.
+        Sym = ca.SX if options.graph == "SX" else ca.MX
+        U = Sym.sym("u", free.size)
+        Z = Sym.sym("z")
+        F = Sym.sym("F", 2 * nf, self.n_slots)
+        P = Sym.sym("P", n_data, self.n_slots)
+        wts = Sym.sym("weights", 2)
         gg = G.map(self.n_slots)(U, Z, F, P)
         g = ca.vec(gg)
-        xu = [ca.SX(float(lo[i])) for i in range(lo.size)]
+        lo_dm, span = ca.DM(lo[free]), ca.DM(hi[free] - lo[free])
+        x_free = lo_dm + span * U
+        xu = [Sym(float(lo[i])) for i in range(lo.size)]
         for k, i in enumerate(free):
-            xu[i] = lo[i] + (hi[i] - lo[i]) * U[k]
+            xu[i] = x_free[k]
         xu = ca.vertcat(*xu)
         reg = options.regularisation
         tie = [U[k] for k, i in enumerate(free) if DESIGN_VARIABLES[i % 3] in ("mass_ratio", "damping_ratio")]
@@ -293,7 +300,7 @@ class EpigraphProblem:
                 "tol": options.tol,
                 "acceptable_tol": options.acceptable_tol,
                 "constr_viol_tol": options.feasibility_tol,
-                "mu_strategy": "adaptive",
+                "mu_strategy": options.mu_strategy,
             },
         }
         nlp = {"x": ca.vertcat(U, Z, ca.vec(F)), "f": f, "g": g, "p": ca.vertcat(wts, ca.vec(P))}

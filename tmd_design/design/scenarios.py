@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import itertools
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -64,22 +64,32 @@ class ScenarioSet:
     uncertain: np.ndarray
     host_parameters: np.ndarray
     tolerance_factors: np.ndarray
+    host_matrices: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
+
+    def with_host_matrices(self, host: SymbolicModel) -> "ScenarioSet":
+        """The same set carrying the host's (M, D, K) stacks, evaluated once for reuse."""
+        return replace(self, host_matrices=host.matrices_batch(self.host_parameters))
 
     def __len__(self) -> int:
         return int(self.host_parameters.shape[0])
 
     def subset(self, index: Sequence[int] | np.ndarray) -> "ScenarioSet":
         idx = np.atleast_1d(np.asarray(index, dtype=int))
-        return ScenarioSet(self.axis_names, self.uncertain[idx], self.host_parameters[idx], self.tolerance_factors[idx])
+        hm = None if self.host_matrices is None else tuple(H[idx] for H in self.host_matrices)
+        return ScenarioSet(self.axis_names, self.uncertain[idx], self.host_parameters[idx], self.tolerance_factors[idx], hm)
 
     def concat(self, other: "ScenarioSet") -> "ScenarioSet":
         if other.axis_names != self.axis_names:
             raise ValueError("scenario sets over different axes")
+        hm = None
+        if self.host_matrices is not None and other.host_matrices is not None:
+            hm = tuple(np.concatenate([a, b]) for a, b in zip(self.host_matrices, other.host_matrices))
         return ScenarioSet(
             self.axis_names,
             np.vstack([self.uncertain, other.uncertain]),
             np.vstack([self.host_parameters, other.host_parameters]),
             np.vstack([self.tolerance_factors, other.tolerance_factors]),
+            hm,
         )
 
     def where(self, i: int) -> dict[str, float]:
@@ -148,10 +158,14 @@ def scenario_product(
     n_p, n_c = pts.shape[0], corners.shape[0]
     unc = np.repeat(pts, n_c, axis=0)
     fac = np.tile(corners, (n_p, 1))
-    return ScenarioSet(names, unc, host_rows(host, names, unc), fac)
+    rows = host_rows(host, names, pts)
+    # host matrices once per uncertain point (the corners only change the TMDs)
+    mdk = tuple(np.repeat(H, n_c, axis=0) for H in host.matrices_batch(rows))
+    return ScenarioSet(names, unc, np.repeat(rows, n_c, axis=0), fac, mdk)
 
 
 def point_scenarios(host: SymbolicModel, axis_names: Sequence[str], values: np.ndarray, factors: np.ndarray) -> ScenarioSet:
     """Scenarios at given uncertain values and multipliers (row-aligned)."""
     values = np.atleast_2d(np.asarray(values, dtype=float)).reshape(-1, len(axis_names))
-    return ScenarioSet(tuple(axis_names), values, host_rows(host, axis_names, values), np.atleast_2d(factors))
+    scen = ScenarioSet(tuple(axis_names), values, host_rows(host, axis_names, values), np.atleast_2d(factors))
+    return scen.with_host_matrices(host)

@@ -34,7 +34,7 @@ class Evaluator:
     def matrices(self, X: np.ndarray, scen: ScenarioSet) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, D, K) of shape (n_design, n_scenario, n, n) in SI units."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        Mh, Dh, Kh = self.host.matrices_batch(scen.host_parameters)
+        Mh, Dh, Kh = scen.host_matrices or self.host.matrices_batch(scen.host_parameters)
         nh, nt = self.host.n_dof, self.space.n_tmd
         n, nd, ns = nh + nt, X.shape[0], len(scen)
         Xe = X[:, None, :] * scen.tolerance_factors[None, :, :]
@@ -61,7 +61,18 @@ class Evaluator:
 
     def eigenvalues(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
         """LAPACK eigenvalues, shape (n_design, n_scenario, 2 n) [1/s]."""
-        return eigenvalues(state_matrix(*self.matrices(X, scen)))
+        M, D, K = self.matrices(X, scen)
+        n = M.shape[-1]
+        diag = np.diagonal(M, axis1=-2, axis2=-1)
+        if np.array_equal(M, diag[..., :, None] * np.eye(n)):
+            # diagonal mass matrix (lumped masses, every TMD): row scaling instead of a solve
+            A = np.zeros(M.shape[:-2] + (2 * n, 2 * n))
+            A[..., :n, n:] = np.eye(n)
+            A[..., n:, :n] = -K / diag[..., :, None]
+            A[..., n:, n:] = -D / diag[..., :, None]
+        else:
+            A = state_matrix(M, D, K)
+        return eigenvalues(A)
 
     def growth(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
         """Spectral abscissa [1/s] of every design (rows) in every scenario (columns)."""
@@ -87,7 +98,7 @@ class Evaluator:
 
 def host_growth(host: SymbolicModel, scen: ScenarioSet) -> np.ndarray:
     """Spectral abscissa of the bare host (no TMD) in each scenario (tolerances ignored)."""
-    M, D, K = host.matrices_batch(scen.host_parameters)
+    M, D, K = scen.host_matrices or host.matrices_batch(scen.host_parameters)
     return eigenvalues(state_matrix(M, D, K)).real.max(axis=-1)
 
 
@@ -123,10 +134,15 @@ def verify_design(
     axes: Sequence[UncertainAxis],
     corners: np.ndarray,
     counts: Sequence[int],
+    dense: ScenarioSet | None = None,
 ) -> Verification:
-    """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners)."""
+    """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners).
+
+    ``dense`` may pass that grid precomputed (it must be the one ``axes, corners, counts`` give).
+    """
     g_s = ev.growth(x, scen)[0]
-    dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
+    if dense is None:
+        dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
     g_d = ev.growth(x, dense)[0]
     i_d, i_s = int(np.argmax(g_d)), int(np.argmax(g_s))
     if g_d[i_d] >= g_s[i_s]:
@@ -147,10 +163,12 @@ def verify_design(
 
 
 def dense_worst(
-    ev: Evaluator, X: np.ndarray, axes: Sequence[UncertainAxis], corners: np.ndarray, counts: Sequence[int]
+    ev: Evaluator, X: np.ndarray, axes: Sequence[UncertainAxis], corners: np.ndarray, counts: Sequence[int],
+    dense: ScenarioSet | None = None,
 ) -> np.ndarray:
     """Dense-grid worst case of each design row (no sampled scenarios) [1/s]."""
-    dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
+    if dense is None:
+        dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
     return ev.worst(X, dense)
 
 
@@ -162,6 +180,7 @@ def sensitivity(
     tolerances: Mapping[str, float],
     reference_worst: float,
     default_relative_step: float = 0.01,
+    dense_nominal: ScenarioSet | None = None,
 ) -> dict[str, dict[str, float | bool]]:
     """Worst case when each free variable alone moves by +-its relative tolerance.
 
@@ -186,7 +205,7 @@ def sensitivity(
     if not rows:
         return {}
     nominal = np.ones((1, x.size))
-    w = dense_worst(ev, np.array(rows), axes, nominal, counts)
+    w = dense_worst(ev, np.array(rows), axes, nominal, counts, dense_nominal)
     out = {}
     for k, (name, step, from_tol) in enumerate(meta):
         lo, hi = float(w[2 * k]), float(w[2 * k + 1])

@@ -78,7 +78,7 @@ class BaselinesSpec(Strict):
     de_popsize: int = Field(15, ge=4)
     de_maxiter: int = Field(300, ge=1)
     de_tol: NonNegative = 1e-8
-    de_atol_per_s: NonNegative = 1e-4
+    de_atol_per_s: NonNegative = 1e-5
 
 
 class SolverSpec(Strict):
@@ -100,7 +100,7 @@ class DesignSpec(Strict):
     uncertain: tuple[UncertainSpec, ...] = (UncertainSpec(range=(0.7, 1.3)),)
     tolerances: TolerancesSpec = TolerancesSpec()
     verification: VerificationSpec = VerificationSpec()
-    multistart: int = Field(4, ge=1, le=64)
+    multistart: int = Field(3, ge=1, le=64)
     baselines: BaselinesSpec = BaselinesSpec()
     solver: SolverSpec = SolverSpec()
 

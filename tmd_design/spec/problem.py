@@ -9,6 +9,8 @@ from pydantic import Field
 from .base import Strict
 from .loader import Located, ProblemError, load_located, validate_located
 from .calibration import CalibrationSpec
+from .certificates import CertificatesSpec
+from .design import DesignSpec
 from .floquet import FloquetSpec
 from .model import ModelSpec
 from .time_domain import TimeDomainSpec
@@ -25,6 +27,8 @@ class Problem(Strict):
     model: ModelSpec
     studies: list[StudySpec] = []
     calibration: CalibrationSpec | None = None
+    design: DesignSpec | None = None
+    certificates: CertificatesSpec | None = None
     time_domain: TimeDomainSpec | None = None
     floquet: list[FloquetSpec] = []
     nondimensional: NondimensionalSpec | None = None

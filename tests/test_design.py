@@ -1,0 +1,278 @@
+"""Robust min-max TMD design: formulation identities, verification, optimality, infeasibility.
+
+Hosts: the calibrated brake-moan host (contract: seed ratios 11:20:10 scaled by s = 130154.097,
+mu = 0.366279657, 1 % damping at 260 Hz; unstable 12.8 1/s at 260 Hz) and the low-k_y-edge variant
+(contract, issue 10). Reference values are closed forms, LAPACK eigenvalues (an independent method
+from the optimiser's polynomial factors) or the contract's calibration numbers.
+"""
+
+from __future__ import annotations
+
+import json
+
+import casadi as ca
+import numpy as np
+import pydantic
+import pytest
+
+from tmd_design.design import design_tmd
+from tmd_design.design.baselines import den_hartog_ratios
+from tmd_design.design.formulation import (
+    _product_coefficients,
+    char_poly_function,
+    host_minor_polynomials,
+    pair_factors,
+    scenario_char_poly,
+)
+from tmd_design.design.scenarios import point_scenarios, sample_axis, scenario_product, tolerance_corners, UncertainAxis
+from tmd_design.design.space import DesignSpace, TMDBounds
+from tmd_design.design.verify import Evaluator, dense_worst, local_perturbations
+from tmd_design.models import friction_oscillator
+from tmd_design.progress import RunOptions
+from tmd_design.spec.design import DesignSpec
+from tmd_design.stability import spectral_abscissa
+
+S = 130154.097
+D_CAL = 2 * 0.01 * 1.0 * 2 * np.pi * 260  # 1 % modal damping at 260 Hz, m = 1 kg
+HIGH = dict(m_kg=1.0, kx_N_per_m=11 * S, ky_N_per_m=20 * S, kc_N_per_m=10 * S, mu=0.366279657,
+            dx_N_s_per_m=D_CAL, dy_N_s_per_m=D_CAL)
+LOW = dict(m_kg=1.0, kx_N_per_m=2367975.026, ky_N_per_m=2215240.636, kc_N_per_m=753252.8556, mu=0.1587894052,
+           dx_N_s_per_m=26.79150215, dy_N_s_per_m=26.79150215)
+QUIET = RunOptions(quiet=True)
+BOX = dict(mass_ratio=(0.01, 0.15), tuning_ratio=(0.5, 2.0), damping_ratio=(0.01, 0.30))
+
+
+@pytest.fixture(scope="module")
+def high():
+    return friction_oscillator(HIGH)
+
+
+@pytest.fixture(scope="module")
+def low():
+    return friction_oscillator(LOW)
+
+
+def fast_spec(**kw) -> DesignSpec:
+    """The shipped problem with 11 drift samples and 3 starts (the dense check is unchanged)."""
+    base = dict(uncertain=[{"range": (0.7, 1.3), "samples": 11}], multistart=3, baselines={"enabled": False})
+    base.update(kw)
+    return DesignSpec(**base)
+
+
+def space1(host, **bounds) -> DesignSpace:
+    b = {**BOX, **bounds}
+    return DesignSpace.build(host, [TMDBounds("tmd1", "y", **b)], 260.0)
+
+
+# ----------------------------------------------------------------------------------------------
+# scenarios and spec
+
+
+def test_chebyshev_samples_include_ends_and_cluster():
+    # Chebyshev-Lobatto points: ends included, spacing at the end smaller than uniform.
+    r = sample_axis(0.7, 1.3, 21, "chebyshev")
+    assert r[0] == pytest.approx(0.7, abs=1e-15) and r[-1] == pytest.approx(1.3, abs=1e-15)
+    assert r[1] - r[0] < 0.6 / 20
+    assert np.all(np.diff(r) > 0)
+
+
+def test_tolerance_corners_count_and_values():
+    # 2 toleranced variables -> 4 corners + nominal; multipliers 1 +- tol exactly.
+    c = tolerance_corners({"tuning_ratio": 0.02, "damping_ratio": 0.2}, 1)
+    assert c.shape == (5, 3)
+    assert np.allclose(c[0], 1.0)
+    assert set(np.round(c[1:, 1], 12)) == {0.98, 1.02} and set(np.round(c[1:, 2], 12)) == {0.8, 1.2}
+    assert np.all(c[:, 0] == 1.0)
+
+
+def test_drift_scales_ky(high):
+    sc = scenario_product(high, [UncertainAxis("ky_drift", 0.7, 1.3, 3, "uniform")], np.ones((1, 3)))
+    assert np.allclose(sc.host_parameters[:, high.index("ky_N_per_m")], np.array([0.7, 1.0, 1.3]) * 20 * S)
+
+
+def test_spec_forbids_unknown_keys_and_fixes_numbers():
+    with pytest.raises(pydantic.ValidationError):
+        DesignSpec(objectiv="min_mass")
+    s = DesignSpec(tmds=[{"name": "a", "damping_ratio": 0.1}], objective=["min_max_growth", "min_mass"])
+    assert s.tmds[0].bounds("damping_ratio") == (0.1, 0.1)
+    assert s.objectives == ("min_max_growth", "min_mass")
+
+
+# ----------------------------------------------------------------------------------------------
+# formulation identities
+
+
+def test_numeric_assembly_matches_with_tmds(high):
+    # Independent path: the SymbolicModel from with_tmds evaluated by CasADi.
+    sp = DesignSpace.build(high, [TMDBounds("a", "y", **BOX), TMDBounds("b", "x", **BOX)], 260.0)
+    x = np.array([0.05, 0.9, 0.1, 0.03, 1.2, 0.2])
+    sc = point_scenarios(high, ("ky_drift",), np.array([[0.8], [1.2]]), np.ones((2, 6)))
+    M, D, K = Evaluator(high, sp).matrices(x, sc)
+    model = sp.model(high, x)
+    for s in range(2):
+        Mr, Dr, Kr = model.evaluate({"ky_N_per_m": sc.host_parameters[s, high.index("ky_N_per_m")]})
+        for A, B in ((M[0, s], Mr), (D[0, s], Dr), (K[0, s], Kr)):
+            assert np.allclose(A, B, rtol=1e-13, atol=1e-9)
+
+
+@pytest.mark.parametrize("dofs", [("y",), ("y", "x"), ("y", "y")])
+def test_minor_expansion_equals_symbolic_det_and_lapack(high, dofs):
+    # The Schur/multilinear expansion vs ca.det + poly_coeff vs np.poly(LAPACK eigenvalues / w).
+    tm = [TMDBounds(f"t{i}", d, **BOX) for i, d in enumerate(dofs)]
+    sp = DesignSpace.build(high, tm, 260.0)
+    ev = Evaluator(high, sp)
+    rng = np.random.default_rng(1)
+    x = np.concatenate([[rng.uniform(0.01, 0.15), rng.uniform(0.5, 2), rng.uniform(0.01, 0.3)] for _ in dofs])
+    sc = point_scenarios(high, ("ky_drift",), np.array([[0.9]]), np.ones((1, x.size)))
+    minors = {k: list(v[0]) for k, v in host_minor_polynomials(ev, sc).items()}
+    det_mh = float(np.linalg.det(high.matrices_batch(sc.host_parameters)[0][0]))
+    a_fast = np.array(ca.evalf(scenario_char_poly(sp, ev._host_dof, minors, ca.DM(x), det_mh))).ravel()
+    a_det = np.array(char_poly_function(high, sp)(x, sc.host_parameters[0])).ravel()
+    lam = ev.eigenvalues(x, sc)[0, 0] / sp.omega_ref_rad_per_s
+    a_lapack = np.poly(lam).real[::-1][:-1]
+    assert np.allclose(a_fast, a_det, rtol=1e-10, atol=1e-12)
+    assert np.allclose(a_fast, a_lapack, rtol=1e-8, atol=1e-10)
+
+
+def test_pair_factors_reconstruct_polynomial():
+    # Two real roots (paired), one conjugate pair: the product of factors has those roots.
+    lam = np.array([-0.5, -0.1, -0.01 + 1.0j, -0.01 - 1.0j])
+    b, c = pair_factors(lam)
+    prod = np.array(_product_coefficients(list(b), list(c)), dtype=float)[::-1]
+    assert np.allclose(np.sort_complex(np.roots(prod)), np.sort_complex(lam), atol=1e-12)
+
+
+def test_den_hartog_closed_form():
+    # Den Hartog: f = 1/(1+mu), zeta = sqrt(3 mu / (8 (1+mu)^3)); mu = 0.05 by hand.
+    m, f, z = den_hartog_ratios(0.05)
+    assert f == pytest.approx(1 / 1.05, rel=1e-14)
+    assert z == pytest.approx(np.sqrt(0.15 / (8 * 1.05**3)), rel=1e-14)
+
+
+# ----------------------------------------------------------------------------------------------
+# physics of the two hosts (issue 10)
+
+
+def test_hosts_are_calibrated_and_seed_tmd_effect(high, low):
+    # Contract: both hosts have 12.8 1/s at 260 Hz at r = 1; issue 10: a TMD tuned to 260 Hz
+    # (seed: 5 % mass, 10 % damping) stabilises the low-edge host but not the high-edge one.
+    for h in (high, low):
+        A = np.array(h.state_function(h.parameter_vector()))
+        assert spectral_abscissa(A) == pytest.approx(12.8, abs=1e-3)
+    sc = point_scenarios(high, ("ky_drift",), np.array([[1.0]]), np.ones((1, 3)))
+    x_seed = np.array([0.05, 1.0, 0.1])
+    g_high = Evaluator(high, space1(high)).growth(x_seed, sc)[0, 0]
+    g_low = Evaluator(low, space1(low)).growth(x_seed, point_scenarios(low, ("ky_drift",), [[1.0]], np.ones((1, 3))))[0, 0]
+    assert g_high > 12.8  # worse than no TMD on the high-edge host
+    assert g_low < 0.0
+
+
+# ----------------------------------------------------------------------------------------------
+# the optimiser
+
+
+def _check_optimum(host, r, spec):
+    """Every scenario and the dense grid satisfy the verified bound; no local move improves it."""
+    sp = r.space
+    ev = Evaluator(host, sp)
+    axes = r.axes
+    dense_w = dense_worst(ev, r.x, axes, r.corners, [spec.verification.dense_points])[0]
+    sc = scenario_product(host, axes, r.corners)
+    assert ev.worst(r.x, sc)[0] <= r.worst_case_growth_rate + 1e-9
+    assert dense_w <= r.worst_case_growth_rate + 1e-9
+    return ev, dense_w
+
+
+@pytest.mark.parametrize("which", ["high", "low"])
+def test_min_max_growth_optimum_is_verified_and_locally_optimal(which, high, low):
+    host = high if which == "high" else low
+    spec = fast_spec()
+    r = design_tmd(host, spec, QUIET)
+    assert r.verified and r.feasible and r.solver_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert r.worst_case_growth_rate < 0.0  # both hosts are stabilised over r in [0.7, 1.3]
+    ev, w = _check_optimum(host, r, spec)
+    # local perturbations of 1 % of the box width, clipped: none lowers the verified worst case by
+    # more than 1e-5 1/s (the tie-break weighs at most 1e-4 1/s per full box width).
+    P = local_perturbations(r.space, r.x, 0.01)
+    wp = dense_worst(ev, P, r.axes, r.corners, [spec.verification.dense_points])
+    assert np.min(wp) >= w - 1e-5
+    s = r.to_summary()
+    json.dumps(s)
+    for key in ("objective", "variables", "worst_case_growth_rate", "worst_case_at", "solver_status", "iterations",
+                "verified", "feasible", "knife_edge", "sensitivity", "exchange_rounds", "baselines"):
+        assert key in s
+    v = s["variables"][0]
+    assert v["k_N_per_m"] == pytest.approx(v["m_kg"] * (v["tuning_ratio"] * 2 * np.pi * 260) ** 2, rel=1e-12)
+    assert v["frequency_hz"] == pytest.approx(260 * v["tuning_ratio"], rel=1e-12)
+
+
+def test_min_max_beats_grid_and_matches_de(high):
+    spec = fast_spec(baselines={"grid_resolution": 9, "differential_evolution": True})
+    r = design_tmd(high, spec, QUIET)
+    g, de = r.baseline("grid_9"), r.baseline("differential_evolution")
+    assert r.worst_case_growth_rate <= g.worst_case_growth_rate + 1e-9
+    assert r.worst_case_growth_rate <= de.worst_case_growth_rate + 1e-3
+    # the bare host is unstable (101.9 1/s at r ~ 0.71 by LAPACK) and the seed TMD does not fix it
+    assert r.baseline("no_tmd").worst_case_growth_rate > 100.0
+    assert r.baseline("seed_tmd").worst_case_growth_rate > 0.0
+
+
+def test_min_mass_feasible_and_locally_minimal(low):
+    margin = 1.0
+    spec = fast_spec(objective="min_mass", margin_per_s=margin, tmds=[{"mass_ratio": (0.005, 0.15)}])
+    r = design_tmd(low, spec, QUIET)
+    assert r.verified and r.feasible
+    ev, w = _check_optimum(low, r, spec)
+    assert w <= -margin
+    # any lighter neighbour (1 % box width) violates the margin on the dense grid
+    P = local_perturbations(r.space, r.x, 0.01)
+    wp = dense_worst(ev, P, r.axes, r.corners, [spec.verification.dense_points])
+    lighter = P[:, 0] < r.x[0] - 1e-12
+    assert lighter.any() and np.all(wp[lighter] > -margin)
+
+
+def test_infeasible_box_is_reported(high):
+    spec = fast_spec(objective="min_mass", margin_per_s=1.0, tmds=[{"mass_ratio": (0.0005, 0.001)}])
+    r = design_tmd(high, spec, QUIET)
+    assert not r.feasible and not r.verified
+    assert r.worst_case_growth_rate > -1.0
+    assert any("infeasible" in n for n in r.notes)
+
+
+def test_knife_edge_flagged_without_tolerance_scenarios(high):
+    # Without the tolerance corners the optimum sits where +-20 % damping costs > 1 1/s.
+    r = design_tmd(high, fast_spec(tolerances={"as_scenarios": False}), QUIET)
+    assert r.knife_edge
+    assert max(v["degradation_per_s"] for v in r.sensitivity.values() if v["from_tolerance"]) > 1.0
+    r2 = design_tmd(high, fast_spec(), QUIET)
+    assert not r2.knife_edge
+
+
+def test_iteration_cap_is_not_verified(high):
+    r = design_tmd(high, fast_spec(solver={"max_iter": 2}, verification={"max_exchange_rounds": 0}, multistart=1), QUIET)
+    assert r.solver_status == "Maximum_Iterations_Exceeded"
+    assert not r.verified
+
+
+# ----------------------------------------------------------------------------------------------
+# the shipped problem, full settings (about a minute per host: grid 21^3 and DE included)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("which", ["high", "low"])
+def test_shipped_problem_done_when(which, high, low):
+    from tmd_design.design import design_tmd_all
+
+    host = high if which == "high" else low
+    spec = DesignSpec(objective=["min_max_growth", "min_mass"])
+    for r in design_tmd_all(host, spec, QUIET):
+        assert r.verified and r.feasible
+        _check_optimum(host, r, spec)
+        g, de = r.baseline("grid_21"), r.baseline("differential_evolution")
+        if r.objective == "min_max_growth":
+            assert r.worst_case_growth_rate <= g.worst_case_growth_rate + 1e-9
+            assert r.worst_case_growth_rate <= de.worst_case_growth_rate + 1e-3
+        else:
+            feasible_grid = g.worst_case_growth_rate <= 0.0
+            assert (not feasible_grid) or r.total_mass_ratio <= g.x[0] + 1e-12
+            assert r.total_mass_ratio <= de.x[0] + 1e-3 or de.worst_case_growth_rate > 0.0
