@@ -187,6 +187,11 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
     if problem.nondimensional is not None and not stop:
         r.step("nondimensional", "Nondimensional form and Pi groups", _nondimensional, problem, space, options, name)
 
+    if problem.claims is not None and problem.claims.enabled and not stop:
+        from .claims import run_claims
+
+        r.step("claims", "The seed's claims, checked", run_claims, problem.claims, options)
+
     return ProblemResult(name=name, problem=problem, source=located.source, space=space,
                          studies=tuple(studies[i] for i in sorted(studies)),
                          sections=tuple(r.sections), status="failed" if r.failed else "ok",

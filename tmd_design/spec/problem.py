@@ -10,6 +10,7 @@ from .base import Strict
 from .loader import Located, ProblemError, load_located, validate_located
 from .calibration import CalibrationSpec
 from .certificates import CertificatesSpec
+from .claims import ClaimsSpec
 from .design import DesignSpec
 from .floquet import FloquetSpec
 from .model import ModelSpec
@@ -32,6 +33,7 @@ class Problem(Strict):
     time_domain: TimeDomainSpec | None = None
     floquet: list[FloquetSpec] = []
     nondimensional: NondimensionalSpec | None = None
+    claims: ClaimsSpec | None = None
 
 
 def physics_warnings(problem: Problem) -> list[tuple[tuple, str]]:

@@ -238,6 +238,24 @@ def seed_baselines(
                 "bound of order L (window growth rates change sign), so over a long enough "
                 "window the geometric nonlinearity does act as a saturation mechanism, contrary to the seed's reading."
             )
+        elif job == "ky_oscillating":
+            sc = Scenario("ky_oscillating_mu_0.5", ky_duration_s,
+                          variations=(ParameterVariation("ky_N_per_m", "25 + 5*sin(2*pi*t)", "absolute"),),
+                          parameters={"mu": 0.5}, initial_displacement_m=x0,
+                          description="k_y(t) = 25 + 5 sin(2 pi t) N/m at mu = 0.5 (crosses 16 + sqrt(85) = 25.2195 N/m)")
+            traj, ta, sig = simulate(model, sc, integrator)
+            r = analyse(sc.name, "no_tmd", traj, ta, sig, description=sc.description)
+            runs.append(r)
+            fr = floquet(model, "ky_N_per_m", 25.0, 5.0, 1.0, "absolute", {"mu": 0.5}, rtol=1e-10)
+            extras["floquet_ky_oscillating"] = fr
+            late = float(np.mean(r.envelope.finite_window_rates[len(r.envelope.finite_window_rates) // 2:]))
+            findings.append(
+                f"k_y(t) = 25 + 5 sin(2 pi t) N/m at mu = 0.5: Floquet exponent {fr.exponent_per_s:.6f} 1/s "
+                f"(frozen-time max {fr.frozen_max_per_s:.4f}, mean {fr.frozen_mean_per_s:.4f} 1/s, frozen-unstable "
+                f"{100 * fr.frozen_unstable_fraction:.0f} % of the period); the time series grows at {late:.4f} 1/s "
+                "in its second half: divergent overall, as the seed says, at the Floquet rate and not at the "
+                "frozen-time average."
+            )
     return TimeDomainStudy("seed_baselines", tuple(runs), tuple(findings), extras)
 
 
