@@ -20,6 +20,10 @@ model:
     kc_N_per_m: 10.0
     alpha_deg: 45.0
     mu: 0.3
+# The recording the target comes from (a synthetic stand-in made by problems/data/make_synthetic_moan.py):
+# its dominant growing mode is identified and compared with the target below.
+identify:
+  - {signal: data/brake_moan_260hz.csv, channel: accel_m_per_s2}
 calibration:
   target: {frequency_hz: 260.0, growth_rate_per_s: 12.8}
   free:

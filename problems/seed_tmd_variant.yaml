@@ -62,15 +62,30 @@ studies:
       - {parameter: tmd1_tuning_ratio, distribution: normal, mean: 1.0, std: 0.02}
       - {parameter: tmd1_damping_ratio, distribution: lognormal, mean: 0.1, std: 0.02}
     executor: {kind: serial}
+# The min-max robust design with the same bounds as problems/brake_moan_260hz.yaml, and the
+# comparison with the seed's TMD at equal (5 %) mass.
+design:
+  objective: [min_max_growth, min_mass]
+  margin_per_s: 1.0
+  reference_frequency_hz: 260.0
+  tmds:
+    - {name: tmd1, dof: y, mass_ratio: [0.01, 0.15], tuning_ratio: [0.5, 2.0], damping_ratio: [0.01, 0.30]}
+  uncertain:
+    - {parameter: ky_drift, range: [0.7, 1.3], samples: 21, sampling: chebyshev}
+  tolerances: {tuning_ratio: 0.02, damping_ratio: 0.20}
+  baselines: {grid_resolution: 21, differential_evolution: true}
+  equal_mass_comparison: 0.05
+certificates:
+  interval: [0.7, 1.3]
 time_domain:
   designs:
     - name: seed_tmd
       tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
   runs:
     - {name: constant_sinusoidal, duration_s: 4.0, initial_displacement_m: {y: 0.001},
-       variations: [{parameter: ky_N_per_m, preset: constant_sinusoidal}], designs: [no_tmd, seed_tmd]}
+       variations: [{parameter: ky_N_per_m, preset: constant_sinusoidal}], designs: [no_tmd, seed_tmd, optimised]}
     - {name: progressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
-       variations: [{parameter: ky_N_per_m, preset: progressive}], designs: [no_tmd, seed_tmd]}
+       variations: [{parameter: ky_N_per_m, preset: progressive}], designs: [no_tmd, seed_tmd, optimised]}
     - {name: progressive_regressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
-       variations: [{parameter: ky_N_per_m, preset: progressive_regressive}], designs: [no_tmd, seed_tmd]}
+       variations: [{parameter: ky_N_per_m, preset: progressive_regressive}], designs: [no_tmd, seed_tmd, optimised]}
 # Probability of instability under scatter (issue 11): drift, friction and TMD tolerances.

@@ -111,13 +111,24 @@ class _Run:
 
 
 def _identify(problem: Problem, base_dir: Path):
+    """Every ``identify`` signal, then the calibration's signal target (last) if it has one."""
     from .identify import SignalError, identify_source
+    from .sections import IdentificationSection
 
-    source = problem.calibration.target.signal_source()
-    try:
-        return identify_source(source, base_dir)
-    except SignalError as exc:
-        raise ProblemError(f"calibration.target.signal: {exc}") from None
+    sources = [(f"identify[{i}]", s) for i, s in enumerate(problem.identify)]
+    target = problem.calibration.target if problem.calibration is not None else None
+    if target is not None and target.signal is not None:
+        sources.append(("calibration.target.signal", target.signal_source()))
+    modes = []
+    for where, source in sources:
+        try:
+            modes.append(identify_source(source, base_dir))
+        except SignalError as exc:
+            raise ProblemError(f"{where}: {exc}") from None
+    f = g = None
+    if target is not None and target.signal is None:
+        f, g = target.resolved()
+    return IdentificationSection(tuple(modes), f, g)
 
 
 def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), executor=None) -> ProblemResult:
@@ -134,12 +145,15 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
     check_names(problem, host, space, located)
     r.timings["build_model"] = time.perf_counter() - t0
 
+    cal = None
+    if problem.identify or (problem.calibration is not None and problem.calibration.target.signal is not None):
+        ident = r.step("identification", "Mode identified from the measured signal", _identify, problem, base_dir)
     if problem.calibration is not None:
         from .calibration import calibrate
 
         target = (None, None)
         if problem.calibration.target.signal is not None:
-            mode = r.step("identification", "Mode identified from the measured signal", _identify, problem, base_dir)
+            mode = ident.modes[-1]
             target = (mode.frequency_hz, mode.growth_rate)
         cal = r.step("calibration", "Calibration to the measured mode", calibrate, host, problem.calibration,
                      options, *target)
@@ -171,6 +185,9 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
                 r.fail(f"design {res.objective}: no design within the bounds meets spectral abscissa <= "
                        f"-{res.margin_per_s:g} 1/s in every scenario; best found {res.worst_case_growth_rate:.4g} 1/s")
         designs.update(_designs_from(section, host, problem))
+        if (cal is not None and problem.calibration.design_branches == "all"
+                and sum(sol.status == "ok" for sol in cal.solutions) > 1):
+            r.step("branches", "Calibration branches", _branches, problem, host, cal, section, options)
     if problem.certificates is not None and problem.certificates.enabled and not stop:
         r.step("certificates", "Stability certificates", _certificates, problem, host, space, designs, options)
     if not stop and (problem.time_domain is not None or problem.design is not None):
@@ -251,13 +268,52 @@ def reference_omega(problem: Problem, space: ParameterSpace) -> float:
 
 
 def _design(problem: Problem, host, options: RunOptions):
-    from .design import design_tmd_all
+    from .design import design_tmd, design_tmd_all
     from .sections import DesignSection
 
     try:
-        return DesignSection(design_tmd_all(host, problem.design, options))
+        results = design_tmd_all(host, problem.design, options)
+        spec = problem.design
+        if spec.equal_mass_comparison is None:
+            return DesignSection(results)
+        fixed = spec.model_copy(update={
+            "objective": "min_max_growth",
+            "tmds": tuple(t.model_copy(update={"mass_ratio": spec.equal_mass_comparison}) for t in spec.tmds),
+            "baselines": spec.baselines.model_copy(update={"grid_resolution": 2, "differential_evolution": False}),
+        })
+        status(f"  equal-mass comparison at mass ratio {spec.equal_mass_comparison:g}", options)
+        eq = design_tmd(host, fixed, options, "min_max_growth", with_baselines=True)
+        return DesignSection(results, eq, eq.baseline("seed_tmd"))
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"design: {exc.args[0] if exc.args else exc}") from None
+
+
+def _branches(problem: Problem, host, cal, section, options: RunOptions):
+    """The design (with baselines) and its frozen-time certificate on every verified branch."""
+    from .certificates import run_certificates
+    from .design import design_tmd
+    from .sections import BranchEntry, BranchesSection
+
+    entries = []
+    for k, sol in enumerate(cal.solutions):
+        if sol.status != "ok":
+            continue
+        side = sol.window.side_of_crossing if sol.window is not None else None
+        label = f"branch {k}"
+        if k == cal.selected:
+            res = section.primary
+        else:
+            status(f"  design on {label} ({side})", options)
+            res = design_tmd(dataclasses.replace(host, nominal=dict(sol.parameters)), problem.design, options)
+        cert = None
+        if problem.certificates is not None and problem.certificates.enabled:
+            bhost = dataclasses.replace(host, nominal=dict(sol.parameters))
+            tm = _designs_from(type(section)((res,)), bhost, problem)["optimised"]
+            spec = problem.certificates.model_copy(update={"lmi": problem.certificates.lmi.model_copy(update={"enabled": False})})
+            c = run_certificates(with_tmds(bhost, list(tm.tmds)), spec, None, reference_omega(problem, ParameterSpace(bhost)), options)
+            cert = c.frozen.decay_rate_1_per_s if c.frozen.certified else None
+        entries.append(BranchEntry(k, label, dict(sol.parameters), side, res, cert))
+    return BranchesSection(tuple(entries), cal.selected)
 
 
 def _designs_from(section, host, problem: Problem) -> dict:

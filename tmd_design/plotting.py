@@ -27,7 +27,8 @@ def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (6.4, 3.6
         return plt.subplots(nrows, ncols, figsize=size, **kw)
 
 
-def save(fig, path: Path) -> Path:
+def save(fig, path: Path | str) -> Path:
+    path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with plt.rc_context(STYLE):
         fig.savefig(path)

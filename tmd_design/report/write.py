@@ -13,6 +13,7 @@ from ..pipeline import ProblemResult
 from .html import to_html
 from .output import atomic_directory
 from .provenance import git_revision, versions
+from .verdict import verdict, verdict_markdown
 
 SCHEMA_VERSION = 1
 FIG_DIR = "figures"
@@ -38,6 +39,14 @@ def _clean(obj):
 
 def summary(result: ProblemResult) -> dict:
     """The machine-readable interface (documented in README, section summary.json)."""
+    out = _summary_sections(result)
+    v = verdict(out)
+    if v is not None:
+        out["verdict"] = _clean(v)
+    return out
+
+
+def _summary_sections(result: ProblemResult) -> dict:
     return _clean({
         "schema_version": SCHEMA_VERSION,
         "problem": result.name,
@@ -72,9 +81,10 @@ def _matrix_md(label: str, X: np.ndarray) -> str:
     return f"- {label} = [" + ", ".join(rows) + "]"
 
 
-def markdown(result: ProblemResult, fig_dir: Path) -> str:
+def markdown(result: ProblemResult, fig_dir: Path, summary_data: dict | None = None) -> str:
     model = result.space.model
     M, D, K = model.evaluate()
+    v = (summary_data or {}).get("verdict")
     parts = [
         f"# tmd_design report: {result.name}",
         "",
@@ -82,6 +92,7 @@ def markdown(result: ProblemResult, fig_dir: Path) -> str:
         "",
         f"Status: **{result.status}**" + ("" if not result.messages else " — " + "; ".join(result.messages)),
         "",
+        verdict_markdown(v) if v else "",
         "## Model",
         "",
         f"{model.description}. DOFs: {', '.join(model.dof_names)}.",
@@ -130,10 +141,11 @@ def write_report(result: ProblemResult, out_root: Path) -> Path:
     with atomic_directory(target) as tmp:
         fig_dir = tmp / FIG_DIR
         fig_dir.mkdir()
-        text = markdown(result, fig_dir)
+        data = summary(result)
+        text = markdown(result, fig_dir, data)
         (tmp / "report.md").write_text(text, encoding="utf-8")
         (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
-        (tmp / "summary.json").write_text(json.dumps(summary(result), indent=2, allow_nan=False), encoding="utf-8")
+        (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
     if result.ok:
         shutil.rmtree(good.with_name(result.name + ".failed"), ignore_errors=True)
     return target

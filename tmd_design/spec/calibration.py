@@ -181,6 +181,9 @@ class CalibrationSpec(Strict):
     multistart: int = Field(default=8, ge=1, le=1000)
     regularisation: Literal["log_deviation"] = "log_deviation"
     select: Literal["closest_to_nominal", "below_crossing", "above_crossing"] = "closest_to_nominal"
+    # With several verified branches and a design section: design on every branch ("all") and
+    # compare, or only on the selected one ("selected", the others are listed).
+    design_branches: Literal["all", "selected"] = "all"
     max_iterations: int = Field(default=500, ge=1)
     verify_rtol: Positive = 1e-6
     seed: int = 0

@@ -103,6 +103,9 @@ class DesignSpec(Strict):
     multistart: int = Field(3, ge=1, le=64)
     baselines: BaselinesSpec = BaselinesSpec()
     solver: SolverSpec = SolverSpec()
+    # Also solve min_max_growth with every TMD's mass ratio fixed at this value (tuning and damping
+    # free), to compare with the seed's TMD at equal mass.
+    equal_mass_comparison: Positive | None = None
 
     @property
     def objectives(self) -> tuple[str, ...]:

@@ -10,6 +10,7 @@ from .base import Strict
 from .loader import Located, ProblemError, load_located, validate_located
 from .calibration import CalibrationSpec
 from .certificates import CertificatesSpec
+from .identify import SignalSource
 from .claims import ClaimsSpec
 from .design import DesignSpec
 from .floquet import FloquetSpec
@@ -27,6 +28,7 @@ class Problem(Strict):
     description: str = ""
     model: ModelSpec
     studies: list[StudySpec] = []
+    identify: list[SignalSource] = []
     calibration: CalibrationSpec | None = None
     design: DesignSpec | None = None
     certificates: CertificatesSpec | None = None
