@@ -72,7 +72,7 @@ def test_a_run_failing_midway_keeps_the_old_report(tmp_path, monkeypatch):
     assert main([str(SEED), "--out", str(out), "--quiet"]) == 0
     before = (out / "seed_2dof_baseline" / "summary.json").read_bytes()
 
-    def broken(result, fig_dir):
+    def broken(*args, **kwargs):
         raise RuntimeError("disk full")
 
     monkeypatch.setattr(write_mod, "markdown", broken)
