@@ -26,8 +26,12 @@ def _problem_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("results"), help="results root folder (default: results)")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
     p.add_argument("--validate", action="store_true", help="check the problem file(s) without running")
+    p.add_argument("--executor", choices=("serial", "processes", "dask"),
+                   help="where maps and Monte Carlo studies evaluate (overrides the YAML); with several "
+                   "problems and --workers > 1, the problems themselves run in parallel there")
+    p.add_argument("--workers", type=int, default=None, help="worker processes for --executor (default: all cores)")
     p.add_argument("--scheduler", metavar="tcp://HOST:PORT",
-                   help="run Monte Carlo studies on this Dask distributed scheduler (overrides the YAML)")
+                   help="a Dask distributed scheduler (implies --executor dask)")
     return p
 
 
@@ -58,6 +62,13 @@ def run_one(path: Path, args: argparse.Namespace) -> int:
     return EXIT_OK if result.ok else EXIT_FAILED
 
 
+def _run_task(task: tuple[str, str, bool, bool]) -> int:
+    """One problem of a parallel batch (a module-level function, so workers can unpickle it)."""
+    path, out, quiet, validate = task
+    ns = argparse.Namespace(out=Path(out), quiet=quiet, validate=validate, executor=None)
+    return run_one(Path(path), ns)
+
+
 def main(argv: list[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     warnings.filterwarnings("ignore", category=DeprecationWarning, module="casadi")
@@ -66,18 +77,27 @@ def main(argv: list[str] | None = None) -> int:
 
         return main_identify(argv[1:])
     args = _problem_parser().parse_args(argv)
-    args.executor = None
-    if args.scheduler:
+    kind = "dask" if args.scheduler else args.executor
+    executor = None
+    if kind is not None:
         from .executors import make_executor
 
-        args.executor = make_executor("dask", scheduler=args.scheduler)
-    codes = []
+        try:
+            executor = make_executor(kind, n_workers=args.workers, scheduler=args.scheduler)
+        except (ValueError, OSError) as exc:
+            print(f"--executor {kind}: {exc}", file=sys.stderr)
+            return EXIT_INPUT
     try:
-        for path in args.problems:
-            codes.append(run_one(path, args))
+        if executor is not None and len(args.problems) > 1 and kind != "serial":
+            # Whole problems are the tasks; inside each, work runs serially (no nested pools).
+            tasks = [(str(p), str(args.out), args.quiet, args.validate) for p in args.problems]
+            codes = executor.map(_run_task, tasks, None, "problems")
+        else:
+            args.executor = executor
+            codes = [run_one(path, args) for path in args.problems]
     finally:
-        if args.executor is not None:
-            args.executor.close()
+        if executor is not None:
+            executor.close()
     if len(codes) > 1:
         failed = [str(p) for p, c in zip(args.problems, codes) if c != EXIT_OK]
         print(f"{len(codes) - len(failed)} of {len(codes)} problems succeeded" +

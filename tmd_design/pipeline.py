@@ -170,7 +170,7 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
                 continue  # after the design, so the optimised TMD can be compared
             sspace = study_space(spec, host, space)
             fn = run_sweep if spec.kind == "sweep" else run_map
-            args = (sspace, spec) if spec.kind == "sweep" else (sspace, spec, options)
+            args = (sspace, spec) if spec.kind == "sweep" else (sspace, spec, options, executor)
             studies[i] = r.step(f"study:{spec.name}", "", fn, *args)
 
     stop = r.failed  # a failed calibration leaves no model to work on; a failed design still informs

@@ -97,10 +97,21 @@ class MapResult:
 
 
 def spectral_abscissa_grid(space: ParameterSpace, xp: str, x: np.ndarray, yp: str, y: np.ndarray,
-                           overrides: Mapping[str, float], options: RunOptions) -> tuple[np.ndarray, float]:
-    """Spectral abscissa on the (y, x) grid, evaluated in batches, and its numerical-zero tolerance."""
+                           overrides: Mapping[str, float], options: RunOptions,
+                           executor=None) -> tuple[np.ndarray, float]:
+    """Spectral abscissa on the (y, x) grid, evaluated in batches, and its numerical-zero tolerance.
+
+    With an ``executor`` (:mod:`tmd_design.executors`) the batches run there; the numbers are
+    identical to the serial path.
+    """
     X, Y = np.meshgrid(x, y)
     xs, ys = X.ravel(), Y.ravel()
+    if executor is not None:
+        from ..executors import spectral_abscissa_batch
+
+        P = space.batch({xp: xs, yp: ys}, overrides)
+        sigma, tol = spectral_abscissa_batch(space, P, executor, options=options, desc="map")
+        return sigma.reshape(X.shape), float(np.max(tol))
     out = np.empty(xs.size)
     tol = 0.0
     starts = range(0, xs.size, CHUNK)
@@ -112,10 +123,10 @@ def spectral_abscissa_grid(space: ParameterSpace, xp: str, x: np.ndarray, yp: st
     return out.reshape(X.shape), tol
 
 
-def run_map(space: ParameterSpace, spec, options: RunOptions = RunOptions()) -> MapResult:
+def run_map(space: ParameterSpace, spec, options: RunOptions = RunOptions(), executor=None) -> MapResult:
     space.check(spec.x.parameter)
     space.check(spec.y.parameter)
     x = np.linspace(*spec.x.range, spec.x.points)
     y = np.linspace(*spec.y.range, spec.y.points)
-    S, tol = spectral_abscissa_grid(space, spec.x.parameter, x, spec.y.parameter, y, spec.set, options)
+    S, tol = spectral_abscissa_grid(space, spec.x.parameter, x, spec.y.parameter, y, spec.set, options, executor)
     return MapResult(spec.name, spec.x.parameter, spec.y.parameter, x, y, S, dict(spec.set), tol, spec.description)

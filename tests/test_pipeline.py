@@ -1,0 +1,77 @@
+"""End-to-end behaviour of the pipeline that spans sections: files, failures, executors."""
+
+import json
+import textwrap
+
+import numpy as np
+import pytest
+
+from tmd_design.api import from_dict
+from tmd_design.cli import main
+from tmd_design.executors import ProcessExecutor
+from tmd_design.models import friction_oscillator
+from tmd_design.spec.studies import MapSpec
+from tmd_design.studies.map2d import run_map
+
+
+def test_matrix_model_from_csv_files_reproduces_the_seed_critical_friction(tmp_path):
+    # K_s and K_f of the seed base model (45 deg, springs normal force): K(mu) = K_s + mu K_f.
+    M, D, K0 = friction_oscillator({"mu": 0.0}).evaluate()
+    _, _, K1 = friction_oscillator({"mu": 1.0}).evaluate()
+    for name, X in {"M": M, "D": D, "Ks": K0, "Kf": K1 - K0}.items():
+        np.savetxt(tmp_path / f"{name}.csv", X, delimiter=",")
+    pf = from_dict({
+        "model": {"family": "matrix", "M": "M.csv", "D": "D.csv", "K_s": "Ks.csv", "K_f": "Kf.csv"},
+        "studies": [{"kind": "sweep", "name": "mu", "parameter": "mu", "range": [0.0, 0.6]}],
+    }, base_dir=tmp_path)
+    # Exact: the discriminant root 181/500 (tests/test_sweeps.py).
+    assert pf.run().studies[0].critical_values == pytest.approx([0.362], rel=1e-9)
+
+
+def test_missing_matrix_file_is_an_input_error(tmp_path, capsys):
+    p = tmp_path / "m.yaml"
+    p.write_text("model: {family: matrix, M: nope.csv, D: [[0]], K_s: [[1]], K_f: [[0]]}\n")
+    assert main([str(p), "--out", str(tmp_path / "r"), "--quiet"]) == 2
+    assert "matrix file not found" in capsys.readouterr().err
+
+
+UNREACHABLE = textwrap.dedent("""\
+    name: unreachable
+    model:
+      family: friction_2dof
+      parameters: {m_kg: 1.0, kx_N_per_m: 11.0, ky_N_per_m: 20.0, kc_N_per_m: 10.0, mu: 0.3}
+    calibration:
+      target: {frequency_hz: 260.0, growth_rate_per_s: 500.0}
+      free:
+        - {parameterisation: stiffness_scale, bounds: [1.0e3, 1.0e7]}
+        - {parameter: mu, bounds: [0.0, 0.4]}
+      structural_damping: {modal_damping_ratio: 0.01}
+      multistart: 4
+    studies:
+      - {kind: sweep, name: drift, parameter: ky_drift, range: [0.7, 1.3], points: 11}
+    """)
+
+
+def test_unreachable_calibration_exits_nonzero_and_writes_no_calibrated_model(tmp_path, capsys):
+    # +500 1/s at 260 Hz needs more friction than 0.4 (the largest reachable is about 70 1/s).
+    p = tmp_path / "unreachable.yaml"
+    p.write_text(UNREACHABLE)
+    out = tmp_path / "results"
+    assert main([str(p), "--out", str(out), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "calibration infeasible" in err
+    assert not (out / "unreachable").exists()  # no report that looks like a result
+    summary = json.loads((out / "unreachable.failed" / "summary.json").read_text())
+    assert summary["status"] == "failed"
+    assert summary["calibration"]["status"] == "infeasible"
+    assert summary["studies"] == []  # nothing ran on a model that does not meet its target
+    assert "ky_N_per_m" not in json.dumps(summary["calibration"].get("parameters") or {})
+
+
+def test_map_on_worker_processes_is_identical_to_serial(seed_space):
+    spec = MapSpec(kind="map", name="m", x={"parameter": "mu", "range": (0, 0.6), "points": 21},
+                   y={"parameter": "ky_N_per_m", "range": (5, 30), "points": 21}, set={"dx_N_s_per_m": 0.1})
+    serial = run_map(seed_space, spec)
+    with ProcessExecutor(2) as ex:
+        parallel = run_map(seed_space, spec, executor=ex)
+    np.testing.assert_array_equal(serial.spectral_abscissa, parallel.spectral_abscissa)
