@@ -1,15 +1,23 @@
 """Benchmark of the robust TMD designer against differential_evolution and brute-force grids.
 
 Run: ``python benchmarks/bench_design.py [--repeats N] [--quick]``. On both calibrated hosts
-(high-k_y edge: contract calibration; low-k_y edge: issue 10) and both objectives it times
+(high-k_y edge: contract calibration; low-k_y edge: issue 10) and both objectives it times,
+interleaved per repeat (so machine load hits all alike), medians over ``--repeats``:
 
-* the optimiser *including* NLP construction, multi-start, exchange loop, dense LAPACK
-  verification and the sensitivity report (``design_tmd`` without baselines), median of repeats;
-* scipy differential_evolution on the same LAPACK worst-case objective (stated settings);
-* brute-force grids at 11, 21, 31 points per variable (the grid evaluation is shared by both
-  objectives, so its time is reported once per resolution);
+* ``warm`` (the headline): ``design_tmd`` without baselines on a prebuilt
+  :class:`~tmd_design.design.Designer` (NLP already built), time = ``DesignResult.total_time_s``:
+  start screening, IPOPT multi-start (3 starts), exchange loop and every LAPACK check, the final
+  one on the full dense grid (2001 drift points x 5 tolerance corners); for ``min_mass`` also the
+  min-max optimisation it starts from. Excluded: the NLP build and the sensitivity report.
+* ``cold``: a fresh ``design_tmd`` call. ``cold_time_s`` = NLP build + the warm part;
+  ``cold_call_time_s`` = the whole call's wall time (also the sensitivity report; the measure
+  used before this benchmark distinguished warm and cold).
+* scipy differential_evolution on the same LAPACK worst-case objective and scenarios (stated
+  settings, unchanged), time including the dense verification of its result; also the time its
+  best score first came within 1e-3 1/s (min_max) or 1e-5 (min_mass score) of its final one;
+* brute-force grids at 11, 21, 31 points per variable (quality reference, timed once).
 
-verifies every winner on the same dense grid and writes ``benchmarks/results_design.json``.
+Every winner is verified on the same dense grid; writes ``benchmarks/results_design.json``.
 """
 
 from __future__ import annotations
@@ -23,7 +31,7 @@ import time
 import numpy as np
 
 from tmd_design.design import baselines as bl
-from tmd_design.design import design_tmd
+from tmd_design.design import Designer, design_tmd
 from tmd_design.design.solve import setup
 from tmd_design.design.verify import verify_design
 from tmd_design.models import friction_oscillator
@@ -50,40 +58,57 @@ def design_entry(r) -> dict:
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--repeats", type=int, default=5)
-    ap.add_argument("--de-repeats", type=int, default=2)
+    ap.add_argument("--repeats", type=int, default=5, help="repeats of warm, cold and DE (interleaved)")
     ap.add_argument("--quick", action="store_true", help="grids 11/21 only")
     ap.add_argument("--out", default=str(pathlib.Path(__file__).with_name("results_design.json")))
     args = ap.parse_args()
     resolutions = (11, 21) if args.quick else (11, 21, 31)
-    out: dict = {"settings": {}, "hosts": {}}
+    med = statistics.median
+    out: dict = {"timed": __doc__, "repeats": args.repeats, "settings": {}, "hosts": {}}
     for host_name, nominal in HOSTS.items():
         host = friction_oscillator(nominal)
         out["hosts"][host_name] = {}
         for objective in ("min_max_growth", "min_mass"):
             spec = DesignSpec(objective=objective, margin_per_s=0.0, baselines={"enabled": False})
             out["settings"] = json.loads(spec.model_dump_json())
-            times, r = [], None
-            for _ in range(args.repeats):
-                t0 = time.perf_counter()
-                r = design_tmd(host, spec, QUIET)
-                times.append(time.perf_counter() - t0)
-            s = setup(host, spec)
+            designer = Designer(host, spec)
+            s = designer.setup
             margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
-            de_times, de = [], None
-            for _ in range(args.de_repeats):
+            warm, cold, cold_call, build, sens, ipopt, lapack, de_times, reach, same = ([] for _ in range(10))
+            r = de = None
+            for _ in range(args.repeats):
+                r = design_tmd(host, spec, QUIET, designer=designer)
+                warm.append(r.total_time_s)
+                ipopt.append(r.solver_time_s)
+                lapack.append(r.verification_time_s)
+                sens.append(r.sensitivity_time_s)
+                t0 = time.perf_counter()
+                rc = design_tmd(host, spec, QUIET)
+                cold_call.append(time.perf_counter() - t0)
+                cold.append(rc.setup_time_s + rc.total_time_s)
+                build.append(rc.setup_time_s)
+                same.append(bool(rc.worst_case_growth_rate == r.worst_case_growth_rate and np.array_equal(rc.x, r.x)))
                 de = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin)
                 de_times.append(de.time_s)
-            final = de.settings["history_best"][-1]
-            hit = [t for t, f in zip(de.settings["history_time_s"], de.settings["history_best"])
-                   if abs(f - final) <= 1e-3 * (1.0 if objective == "min_max_growth" else 1e-2)]
+                final = de.settings["history_best"][-1]
+                tol = 1e-3 if objective == "min_max_growth" else 1e-5
+                hit = [t for t, f in zip(de.settings["history_time_s"], de.settings["history_best"]) if abs(f - final) <= tol]
+                reach.append(hit[0] if hit else de.time_s)
             entry = {
-                "optimiser": {**design_entry(r), "time_s_median": statistics.median(times), "time_s_all": times},
+                "optimiser": {
+                    **design_entry(r),
+                    "warm_time_s_median": med(warm), "warm_time_s_all": warm,
+                    "warm_ipopt_time_s_median": med(ipopt), "warm_lapack_verification_time_s_median": med(lapack),
+                    "sensitivity_report_time_s_median": med(sens),
+                    "cold_time_s_median": med(cold), "cold_time_s_all": cold, "nlp_build_time_s_median": med(build),
+                    "cold_call_time_s_median": med(cold_call), "cold_call_time_s_all": cold_call,
+                    "cold_result_equals_warm": all(same), "multistart": r.multistart,
+                },
                 "differential_evolution": {
                     "worst_case_growth_rate": de.worst_case_growth_rate, "worst_case_at": de.worst_case_at,
                     "variables": [{k: v[k] for k in ("mass_ratio", "tuning_ratio", "damping_ratio")} for v in de.variables],
-                    "time_s_median": statistics.median(de_times), "time_s_all": de_times,
-                    "time_s_to_reach_final_best": hit[0] if hit else None,
+                    "time_s_median": med(de_times), "time_s_all": de_times,
+                    "time_s_to_reach_final_best_median": med(reach),
                     **{k: de.settings[k] for k in ("seed", "popsize", "maxiter", "tol", "atol", "nfev", "nit", "polish")},
                 },
                 "grid": {},
@@ -98,23 +123,34 @@ def main() -> None:
                     "variables": [{"mass_ratio": float(X[i][0]), "tuning_ratio": float(X[i][1]), "damping_ratio": float(X[i][2])}],
                     "time_s": time.perf_counter() - t0, "points": int(X.shape[0]),
                 }
-            t_opt, t_de = entry["optimiser"]["time_s_median"], entry["differential_evolution"]["time_s_median"]
+            t_de = entry["differential_evolution"]["time_s_median"]
+            t_reach = entry["differential_evolution"]["time_s_to_reach_final_best_median"]
+            o = entry["optimiser"]
             best_grid = min(g["worst_case_growth_rate"] for g in entry["grid"].values())
             feasible_grid = [g["variables"][0]["mass_ratio"] for g in entry["grid"].values()
                              if g["worst_case_growth_rate"] <= -spec.margin_per_s]
             entry["ratios"] = {
-                "optimiser_time_over_de_time": t_opt / t_de,
+                "headline": "warm_optimiser_time_over_de_time",
+                "warm_optimiser_time_over_de_time": o["warm_time_s_median"] / t_de,
+                "cold_optimiser_time_over_de_time": o["cold_time_s_median"] / t_de,
+                "cold_call_time_over_de_time": o["cold_call_time_s_median"] / t_de,
+                "warm_optimiser_time_over_de_time_to_reach": o["warm_time_s_median"] / t_reach,
+                "cold_optimiser_time_over_de_time_to_reach": o["cold_time_s_median"] / t_reach,
                 "optimiser_minus_de_worst_per_s": r.worst_case_growth_rate - de.worst_case_growth_rate,
                 "optimiser_minus_best_grid_worst_per_s": r.worst_case_growth_rate - best_grid,
                 "optimiser_mass_minus_lightest_verified_feasible_grid_mass": (
                     r.total_mass_ratio - min(feasible_grid) if feasible_grid else None),
                 "optimiser_mass_minus_de_mass": r.total_mass_ratio - sum(v["mass_ratio"] for v in entry["differential_evolution"]["variables"]),
             }
+            rt = entry["ratios"]
+            print(f"{host_name:13s} {objective:15s} warm {o['warm_time_s_median']:.3f} s (IPOPT {o['warm_ipopt_time_s_median']:.3f}, "
+                  f"LAPACK {o['warm_lapack_verification_time_s_median']:.3f}) cold {o['cold_time_s_median']:.3f} s "
+                  f"call {o['cold_call_time_s_median']:.3f} s worst {r.worst_case_growth_rate:9.4f} mass {r.total_mass_ratio:.5f} "
+                  f"({r.solver_status}, verified {r.verified}) | DE {t_de:.3f} s (reach {t_reach:.3f}) worst "
+                  f"{de.worst_case_growth_rate:9.4f} | warm/DE {rt['warm_optimiser_time_over_de_time']:.3f} "
+                  f"cold/DE {rt['cold_optimiser_time_over_de_time']:.3f} call/DE {rt['cold_call_time_over_de_time']:.3f}",
+                  flush=True)
             out["hosts"][host_name][objective] = entry
-            print(f"{host_name:13s} {objective:15s} optimiser {t_opt:6.2f} s worst {r.worst_case_growth_rate:9.4f} "
-                  f"mass {r.total_mass_ratio:.5f} ({r.solver_status}, verified {r.verified}) | DE {t_de:6.2f} s worst "
-                  f"{de.worst_case_growth_rate:9.4f} mass {entry['differential_evolution']['variables'][0]['mass_ratio']:.5f}"
-                  f" | ratio {t_opt / t_de:.3f}", flush=True)
             for res, g in entry["grid"].items():
                 print(f"{'':29s} grid {res:>3s}^3 {g['time_s']:6.2f} s worst {g['worst_case_growth_rate']:9.4f} "
                       f"mass {g['variables'][0]['mass_ratio']:.4f}", flush=True)

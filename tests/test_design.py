@@ -276,3 +276,49 @@ def test_shipped_problem_done_when(which, high, low):
             feasible_grid = g.worst_case_growth_rate <= 0.0
             assert (not feasible_grid) or r.total_mass_ratio <= g.x[0] + 1e-12
             assert r.total_mass_ratio <= de.x[0] + 1e-3 or de.worst_case_growth_rate > 0.0
+
+
+# ----------------------------------------------------------------------------------------------
+# the speed machinery must not change answers: NLP reuse, skipped dense checks, timing parts
+
+
+def test_designer_reuse_gives_the_same_verified_answer(high):
+    # Reference: a fresh call (builds its own NLP). The reused Designer must reproduce it bit for
+    # bit (same NLP, same data, deterministic IPOPT) and report no build time.
+    from tmd_design.design import Designer
+
+    spec = fast_spec()
+    fresh = design_tmd(high, spec, QUIET)
+    d = Designer(high, spec)
+    warm = [design_tmd(high, spec, QUIET, designer=d) for _ in range(2)]
+    for r in warm:
+        assert np.array_equal(r.x, fresh.x) and r.worst_case_growth_rate == fresh.worst_case_growth_rate
+        assert r.setup_time_s == 0.0 and r.verified
+    assert fresh.setup_time_s > 0.0
+    # parts of the timed optimiser; the sensitivity report is computed but timed separately
+    assert fresh.solver_time_s + fresh.verification_time_s <= fresh.total_time_s
+    assert fresh.sensitivity and fresh.sensitivity_time_s > 0.0
+    with pytest.raises(ValueError):
+        design_tmd(high, fast_spec(multistart=2), QUIET, designer=d)
+
+
+def test_skipped_dense_checks_could_not_have_won(high, low):
+    # Every multi-start candidate whose dense check was skipped, checked here on the full dense
+    # grid (LAPACK), is not better than the winner by more than the documented resolution.
+    from tmd_design.design.solve import SELECTION_RESOLUTION_PER_S
+
+    for host in (high, low):
+        spec = fast_spec()
+        r = design_tmd(host, spec, QUIET)
+        ev = Evaluator(host, r.space)
+        sc = scenario_product(host, r.axes, r.corners)
+        checked = [m["verified_worst_per_s"] for m in r.multistart if m["verified_worst_per_s"] is not None]
+        assert checked  # the winner is always dense-checked
+        for m in r.multistart:
+            x = np.array(m["x"])
+            full = max(ev.worst(x, sc)[0], dense_worst(ev, x, r.axes, r.corners, [spec.verification.dense_points])[0])
+            if m["verified_worst_per_s"] is None:
+                assert full >= min(checked) - SELECTION_RESOLUTION_PER_S
+            else:
+                # a start within 1e-6 of the box of a checked one shares its check: 1e-8 1/s
+                assert full == pytest.approx(m["verified_worst_per_s"], abs=1e-8)

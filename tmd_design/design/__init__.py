@@ -2,7 +2,7 @@
 
 from .result import BaselineResult, DesignResult
 from .scenarios import ScenarioSet, UncertainAxis, sample_axis, scenario_product, tolerance_corners
-from .solve import design_tmd, design_tmd_all, setup
+from .solve import Designer, design_tmd, design_tmd_all, setup
 from .space import DesignSpace, TMDBounds
 from .verify import Evaluator, verify_design
 
@@ -10,6 +10,7 @@ __all__ = [
     "BaselineResult",
     "DesignResult",
     "DesignSpace",
+    "Designer",
     "Evaluator",
     "ScenarioSet",
     "TMDBounds",

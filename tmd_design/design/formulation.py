@@ -194,6 +194,11 @@ class FormulationOptions:
     feasibility_tol: float = 1e-7
     graph: str = "SX"
     mu_strategy: str = "adaptive"
+    mu_oracle: str = "quality-function"
+    # IPOPT's defaults. Measured: 1e-3 / 1e-5 (the LAPACK start is near the boundary) cut the
+    # iterations on the high-k_y host but doubled them on the low-k_y host; probing mu_oracle: mixed.
+    bound_push: float = 1e-2
+    bound_frac: float = 1e-2
 
 
 @dataclass(frozen=True)
@@ -301,6 +306,9 @@ class EpigraphProblem:
                 "acceptable_tol": options.acceptable_tol,
                 "constr_viol_tol": options.feasibility_tol,
                 "mu_strategy": options.mu_strategy,
+                "mu_oracle": options.mu_oracle,
+                "bound_push": options.bound_push,
+                "bound_frac": options.bound_frac,
             },
         }
         nlp = {"x": ca.vertcat(U, Z, ca.vec(F)), "f": f, "g": g, "p": ca.vertcat(wts, ca.vec(P))}
@@ -343,9 +351,19 @@ class EpigraphProblem:
         """Factor unknowns (2 n_fac, N) from LAPACK eigenvalues at ``x0``, and the worst growth [1/s]."""
         lam = self.ev.eigenvalues(x0, scen)[0] / self.space.omega_ref_rad_per_s
         F = np.empty((2 * self.n_fac, len(scen)))
-        for s in range(len(scen)):
-            b, c = pair_factors(lam[s])
-            F[:, s] = np.concatenate([b / (2.0 * self.s_t), c])
+        scale = np.maximum(1.0, np.abs(lam).max(axis=1))
+        upper = lam.imag > 1e-9 * scale[:, None]
+        if np.all(upper.sum(axis=1) == self.n_fac):
+            # every scenario all complex pairs (the usual case): pair_factors, batched
+            up = lam[upper].reshape(len(scen), self.n_fac)
+            b, c = -2.0 * up.real, np.abs(up) ** 2
+            order = np.argsort(c, axis=1, kind="stable")
+            F[: self.n_fac] = (np.take_along_axis(b, order, axis=1) / (2.0 * self.s_t)).T
+            F[self.n_fac :] = np.take_along_axis(c, order, axis=1).T
+        else:
+            for s in range(len(scen)):
+                b, c = pair_factors(lam[s])
+                F[:, s] = np.concatenate([b / (2.0 * self.s_t), c])
         return F, float(lam.real.max()) * self.space.omega_ref_rad_per_s
 
     def solve(

@@ -38,7 +38,15 @@ class BaselineResult:
 
 @dataclass(frozen=True)
 class DesignResult:
-    """The verified optimum of one objective (see :func:`tmd_design.design.solve.design_tmd`)."""
+    """The verified optimum of one objective (see :func:`tmd_design.design.solve.design_tmd`).
+
+    Timings [s]: ``total_time_s`` is the optimiser with its verification: start screening, the
+    IPOPT multi-start, the exchange loop and every LAPACK check (sampled scenarios and the full
+    dense grid), plus, for ``min_mass`` run on its own, the min-max optimisation it starts from.
+    It excludes the NLP build (``setup_time_s``; 0 when a :class:`~tmd_design.design.solve.Designer`
+    was reused) and the sensitivity report (``sensitivity_time_s``). ``solver_time_s`` (IPOPT) and
+    ``verification_time_s`` (LAPACK checks) are parts of ``total_time_s``.
+    """
 
     objective: str
     x: np.ndarray
@@ -52,6 +60,9 @@ class DesignResult:
     iterations: int
     solver_time_s: float
     total_time_s: float
+    verification_time_s: float
+    sensitivity_time_s: float
+    setup_time_s: float
     verified: bool
     feasible: bool
     knife_edge: bool
@@ -94,6 +105,9 @@ class DesignResult:
             "iterations": int(self.iterations),
             "solver_time_s": float(self.solver_time_s),
             "total_time_s": float(self.total_time_s),
+            "verification_time_s": float(self.verification_time_s),
+            "sensitivity_time_s": float(self.sensitivity_time_s),
+            "setup_time_s": float(self.setup_time_s),
             "verified": bool(self.verified),
             "feasible": bool(self.feasible),
             "knife_edge": bool(self.knife_edge),
@@ -131,7 +145,9 @@ class DesignResult:
             + f" ({status}, feasible: {self.feasible}, knife edge: {self.knife_edge}); IPOPT "
             f"`{self.solver_status}` after {self.iterations} iterations, {self.exchange_rounds} exchange "
             f"round(s), {self.n_scenarios} scenarios, dense check on {self.n_dense} points; "
-            f"total time {self.total_time_s:.2f} s."
+            f"optimiser with verification {self.total_time_s:.2f} s (of which IPOPT {self.solver_time_s:.2f} s, "
+            f"LAPACK checks {self.verification_time_s:.2f} s; NLP build {self.setup_time_s:.2f} s and "
+            f"sensitivity report {self.sensitivity_time_s:.2f} s not included)."
         )
         lines += ["", "| TMD | mass ratio | tuning ratio | damping ratio | m [kg] | k [N/m] | d [N s/m] | f [Hz] |",
                   "|---|---|---|---|---|---|---|---|"]

@@ -1,9 +1,16 @@
 """``design_tmd``: multi-start IPOPT on the epigraph NLP, exchange loop, LAPACK verification.
 
 Flow per objective: build the scenarios (drift samples x tolerance corners), solve from a few
-starts spread over the box (box centre + a Halton sequence, fixed seed), keep the best by the
-dense LAPACK check, then alternate "add the worst dense point, re-solve warm" until the dense worst
-case agrees with the sampled one (``exchange_tolerance_per_s`` or relative) or the round cap.
+starts spread over the box and ranked by a LAPACK screening, keep the best by the verified
+(sampled and dense LAPACK) worst case, then alternate "add the worst dense point, re-solve warm"
+until the dense worst case agrees with the sampled one (``exchange_tolerance_per_s`` or relative)
+or the round cap. Every round, and so the final answer, is checked on the full dense grid.
+
+Dense checks are skipped only where they cannot change the outcome: a start whose sampled worst
+case, or its exact growth at the winner's worst dense points (both lower bounds of its verified
+worst case), does not beat the winner's verified worst case by more than
+``SELECTION_RESOLUTION_PER_S`` cannot win; a start that converged to an already checked design
+reuses that check.
 
 ``min_mass`` first needs the min-max optimum: if even that violates sigma <= -margin, no design
 in the box meets the constraint; the min-max design is reported as the best found with
@@ -13,7 +20,7 @@ in the box meets the constraint; the min-max design is reported as the best foun
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.stats import qmc
@@ -29,6 +36,10 @@ from .space import DesignSpace, TMDBounds
 from .verify import Evaluator, Verification, dense_counts, sensitivity, verify_design
 
 FEASIBILITY_SLACK_PER_S = 1e-9
+# Multi-start selection: a start replaces the winner only if its verified worst case is lower by
+# more than this [1/s] (far below the 1e-3 1/s exchange tolerance); ties keep the earlier start.
+SELECTION_RESOLUTION_PER_S = 1e-6
+PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before a dense check
 
 
 @dataclass(frozen=True)
@@ -47,8 +58,8 @@ class Setup:
     dense: ScenarioSet
     dense_nominal: ScenarioSet
 
-    def verify(self, x: np.ndarray, scen: ScenarioSet) -> Verification:
-        return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense)
+    def verify(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
+        return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense, scenario_growth)
 
 
 def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
@@ -89,13 +100,14 @@ def starts(space: DesignSpace, count: int, seed: int = 0) -> np.ndarray:
 
 
 def screened_starts(s: "Setup", count: int, objective: str, per_axis: int = 5, min_distance: float = 0.3,
-                    seed: int = 0) -> np.ndarray:
+                    seed: int = 0, cache: dict | None = None) -> np.ndarray:
     """``count`` starts spread over the box and ranked by a cheap LAPACK screening.
 
     Candidates: a ``per_axis`` uniform grid (cell centres) plus Halton points; score: worst case
     over the drift samples at the nominal tolerance corner (min_mass: mass plus an exact penalty).
     Picked greedily, best first, at least ``min_distance`` apart in the unit box, so the starts
     stay spread (different basins) but none wastes IPOPT iterations in a hopeless corner.
+    ``cache`` (one design call's dict) shares the LAPACK screening between the objectives.
     """
     space = s.space
     free = np.flatnonzero(space.free)
@@ -108,7 +120,13 @@ def screened_starts(s: "Setup", count: int, objective: str, per_axis: int = 5, m
     X = space.expand(lo + span * U)
     nominal = np.all(s.scenarios.tolerance_factors == 1.0, axis=1)
     sub = s.scenarios.subset(np.flatnonzero(nominal)) if nominal.any() else s.scenarios
-    worst = s.ev.worst(X, sub)
+    key = ("screening", count, per_axis, seed)
+    if cache is not None and key in cache:
+        worst = cache[key]
+    else:
+        worst = s.ev.worst(X, sub)
+        if cache is not None:
+            cache[key] = worst
     if objective == "min_mass":
         m = space.kind_index("mass_ratio")
         score = X[:, m].sum(axis=1) / space.upper[m].sum() + np.maximum(worst + s.spec.margin_per_s, 0.0)
@@ -128,61 +146,141 @@ def _converged(v: Verification, spec: DesignSpec) -> bool:
     return v.gap <= tol
 
 
-def _better(objective: str, a: tuple[NLPSolution, Verification], b: tuple[NLPSolution, Verification] | None,
-            space: DesignSpace, limit: float) -> bool:
+@dataclass
+class _Clock:
+    """Time accumulated by one run, per part [s] (local to the run, never shared)."""
+
+    ipopt: float = 0.0
+    verification: float = 0.0
+
+
+class _Candidate:
+    """One multi-start result; its dense verification is computed on first use only.
+
+    The sampled worst case (LAPACK on the optimisation scenarios) is a lower bound of the
+    verified worst case (the max of it and the dense grid's), which lets the selection skip dense
+    checks that cannot change the winner.
+    """
+
+    def __init__(self, s: "Setup", sol: NLPSolution, clock: _Clock) -> None:
+        self.s, self.sol, self.clock = s, sol, clock
+        t0 = time.perf_counter()
+        self.scenario_growth = s.ev.growth(sol.x, s.scenarios)[0]
+        clock.verification += time.perf_counter() - t0
+        self.scenario_worst = float(self.scenario_growth.max())
+        self._v: Verification | None = None
+
+    @property
+    def checked(self) -> bool:
+        return self._v is not None
+
+    @property
+    def v(self) -> Verification:
+        if self._v is None:
+            t0 = time.perf_counter()
+            self._v = self.s.verify(self.sol.x, self.s.scenarios, self.scenario_growth)
+            self.clock.verification += time.perf_counter() - t0
+        return self._v
+
+    def share(self, other: "_Candidate") -> None:
+        """Reuse ``other``'s verification (same design to 1e-6 of the box)."""
+        if other._v is not None:
+            self._v = other._v
+
+
+def _beats_worst(a: _Candidate, b: _Candidate) -> bool:
+    """Verified worst case of ``a`` below ``b``'s by more than ``SELECTION_RESOLUTION_PER_S``.
+
+    Lower bounds of a's verified worst case decide first without a dense check: its sampled worst
+    and its growth at b's ``PROBE_POINTS`` worst dense points (an exact LAPACK value at each).
+    Starts converging to (nearly) the same optimum are settled this way.
+    """
+    bar = b.v.worst_case_growth_rate - SELECTION_RESOLUTION_PER_S
+    if a.scenario_worst >= bar:
+        return False
+    top = np.argsort(b.v.dense_growth)[-PROBE_POINTS:]
+    t0 = time.perf_counter()
+    probe = float(a.s.ev.growth(a.sol.x, b.v.dense.subset(top)).max())
+    a.clock.verification += time.perf_counter() - t0
+    if probe >= bar:
+        return False
+    return a.v.worst_case_growth_rate < bar
+
+
+def _better(objective: str, a: _Candidate, b: _Candidate | None, space: DesignSpace, limit: float) -> bool:
+    """Is ``a`` better than ``b``? Dense checks only where the lower bounds cannot decide."""
     if b is None:
         return True
     if objective == "min_max_growth":
-        return a[1].worst_case_growth_rate < b[1].worst_case_growth_rate
+        return _beats_worst(a, b)
     mass = space.kind_index("mass_ratio")
-    fa, fb = a[1].scenario_worst_growth_rate <= limit, b[1].scenario_worst_growth_rate <= limit
+    fa, fb = a.scenario_worst <= limit, b.scenario_worst <= limit
     if fa != fb:
         return fa
     if fa:
-        return float(a[0].x[mass].sum()) < float(b[0].x[mass].sum())
-    return a[1].worst_case_growth_rate < b[1].worst_case_growth_rate
+        return float(a.sol.x[mass].sum()) < float(b.sol.x[mass].sum())
+    return _beats_worst(a, b)
 
 
-def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions):
+def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions, clock: _Clock,
+              witness: bool = False):
     """Multi-start, then the exchange loop on the winner. Returns (solution, verification, scen,
-    rounds, multistart log, total IPOPT time)."""
+    rounds, multistart log); IPOPT and LAPACK times go into ``clock``. ``witness``: the loop may
+    stop as soon as the verified worst case meets -margin (min_mass only needs a feasible start)."""
     spec = s.spec
     margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
     limit = -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
-    best, log, t_ipopt, seen = None, [], 0.0, []
+    best: _Candidate | None = None
+    cands: list[_Candidate] = []
     width = s.space.upper - s.space.lower + 1e-300
     for k, x0 in progress(enumerate(x_starts), f"multi-start {objective}", options, total=len(x_starts)):
         sol = s.problem.solve(s.scenarios, objective, x0, margin_per_s=margin)
-        t_ipopt += sol.time_s
+        clock.ipopt += sol.time_s
+        c = _Candidate(s, sol, clock)
         # Starts that converge to an already verified design reuse its verification.
-        same = [vv for xx, vv in seen if np.max(np.abs(xx - sol.x) / width) < 1e-6]
-        v = same[0] if same else s.verify(sol.x, s.scenarios)
-        seen.append((sol.x, v))
-        log.append({"start": [float(a) for a in x0], "status": sol.status, "iterations": sol.iterations,
-                    "x": [float(a) for a in sol.x], "verified_worst_per_s": v.worst_case_growth_rate})
-        status(f"  start {k + 1}/{len(x_starts)}: {sol.status}, worst {v.worst_case_growth_rate:.4f} 1/s", options)
-        if _better(objective, (sol, v), best, s.space, limit):
-            best = (sol, v)
-    sol, v = best
+        for other in cands:
+            if np.max(np.abs(other.sol.x - sol.x) / width) < 1e-6:
+                c.share(other)
+                break
+        cands.append(c)
+        if _better(objective, c, best, s.space, limit):
+            best = c
+        status(f"  start {k + 1}/{len(x_starts)}: {sol.status}, sampled worst {c.scenario_worst:.4f} 1/s", options)
+    v = best.v  # the winner is always dense-checked (the exchange loop needs its dense worst point)
+    log = [{"start": [float(a) for a in x0], "status": c.sol.status, "iterations": c.sol.iterations,
+            "x": [float(a) for a in c.sol.x], "sampled_worst_per_s": c.scenario_worst,
+            # None: dense check skipped, since the sampled worst (a lower bound) could not beat the winner
+            "verified_worst_per_s": c.v.worst_case_growth_rate if c.checked else None}
+           for x0, c in zip(x_starts, cands)]
+    sol = best.sol
     scen, rounds = s.scenarios, 0
     while not _converged(v, spec) and rounds < spec.verification.max_exchange_rounds:
+        if witness and v.worst_case_growth_rate <= limit:
+            break
         i = v.dense_index
         add = point_scenarios(s.host, v.dense.axis_names, v.dense.uncertain[i], v.dense.tolerance_factors[i])
         scen = scen.concat(add)
         rounds += 1
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
-        t_ipopt += sol.time_s
-        v = s.verify(sol.x, scen)
+        clock.ipopt += sol.time_s
+        t0 = time.perf_counter()
+        v = s.verify(sol.x, scen)  # the full dense grid, every round: the last one is the final check
+        clock.verification += time.perf_counter() - t0
         status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap {v.gap:.2e} 1/s", options)
-    return sol, v, scen, rounds, log, t_ipopt
+    return sol, v, scen, rounds, log
 
 
 def _result(s: Setup, objective: str, sol: NLPSolution, v: Verification, scen: ScenarioSet, rounds: int,
-            log: list, t_ipopt: float, t0: float, feasible: bool, verified: bool, notes: list[str],
-            baselines: tuple[BaselineResult, ...]) -> DesignResult:
+            log: list, clock: _Clock, t0: float, feasible: bool, verified: bool, notes: list[str],
+            baselines: tuple[BaselineResult, ...], report: bool = True) -> DesignResult:
     spec = s.spec
-    sens = sensitivity(s.ev, sol.x, s.axes, s.counts, spec.tolerances.relative(), v.worst_case_growth_rate,
-                       dense_nominal=s.dense_nominal)
+    total = time.perf_counter() - t0  # the sensitivity report below is timed on its own
+    t_sens = time.perf_counter()
+    sens = {}
+    if report:
+        sens = sensitivity(s.ev, sol.x, s.axes, s.counts, spec.tolerances.relative(), v.worst_case_growth_rate,
+                           dense_nominal=s.dense_nominal)
+    t_sens = time.perf_counter() - t_sens
     thr = spec.verification.knife_edge_threshold_per_s
     worst_deg = max((d["degradation_per_s"] for d in sens.values() if d["from_tolerance"]), default=0.0)
     knife = worst_deg > thr
@@ -196,7 +294,8 @@ def _result(s: Setup, objective: str, sol: NLPSolution, v: Verification, scen: S
         worst_case_growth_rate=v.worst_case_growth_rate, worst_case_at=v.worst_case_at,
         worst_case_tolerance_factors=v.worst_case_factors, scenario_worst_growth_rate=v.scenario_worst_growth_rate,
         margin_per_s=spec.margin_per_s, solver_status=sol.status, iterations=sol.iterations,
-        solver_time_s=t_ipopt, total_time_s=time.perf_counter() - t0, verified=verified, feasible=feasible,
+        solver_time_s=clock.ipopt, total_time_s=total, verification_time_s=clock.verification,
+        sensitivity_time_s=t_sens, setup_time_s=0.0, verified=verified, feasible=feasible,
         knife_edge=knife, knife_edge_threshold_per_s=thr, sensitivity=sens, exchange_rounds=rounds,
         n_scenarios=len(scen), n_dense=v.n_dense, multistart=log, baselines=baselines, notes=tuple(notes),
         reference_frequency_hz=spec.reference_frequency_hz, host=s.host, space=s.space, axes=s.axes, corners=s.corners,
@@ -209,41 +308,57 @@ def _solver_ok(sol: NLPSolution) -> bool:
 
 
 def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignResult | None = None,
-                  baselines: tuple[BaselineResult, ...] = ()) -> DesignResult:
-    """One objective on a prepared setup (``minmax``: an available min-max result to start from)."""
+                  baselines: tuple[BaselineResult, ...] = (), report: bool = True, witness: bool = False,
+                  cache: dict | None = None) -> DesignResult:
+    """One objective on a prepared setup (``minmax``: an available min-max result to start from;
+    without it, min_mass runs the min-max optimisation first and counts its time in its own).
+
+    ``report=False`` skips the sensitivity report and ``witness=True`` lets the min-max exchange
+    loop stop once the verified worst case meets -margin: both for that internal prerequisite run,
+    which min_mass uses only as a feasibility witness and a start (it is never reported; a run
+    that ends unconverged above -margin still decides infeasibility as before). ``cache``: a dict
+    scoped to one design call (screening shared by the objectives), never across calls.
+    """
     t0 = time.perf_counter()
     spec = s.spec
-    x_starts = screened_starts(s, spec.multistart, objective)
+    clock = _Clock()
+    cache = {} if cache is None else cache
+    x_starts = screened_starts(s, spec.multistart, objective, cache=cache)
     notes: list[str] = []
     if objective == "min_max_growth":
-        sol, v, scen, rounds, log, t_ip = _optimise(s, objective, x_starts, options)
+        sol, v, scen, rounds, log = _optimise(s, objective, x_starts, options, clock, witness)
         verified = _converged(v, spec) and _solver_ok(sol)
         if not verified:
             notes.append(f"not verified: status {sol.status}, dense-sampled gap {v.gap:.3g} 1/s")
-        return _result(s, objective, sol, v, scen, rounds, log, t_ip, t0, True, verified, notes, baselines)
+        return _result(s, objective, sol, v, scen, rounds, log, clock, t0, True, verified, notes, baselines, report)
     if minmax is None:
-        minmax = run_objective(s, "min_max_growth", options)
+        minmax = run_objective(s, "min_max_growth", options, report=False, witness=True, cache=cache)
+        clock.ipopt += minmax.solver_time_s
+        clock.verification += minmax.verification_time_s
     limit = -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
     if minmax.worst_case_growth_rate > limit:
         # No design in the box beats the min-max optimum: report the IPOPT verdict on min_mass too.
         sol = s.problem.solve(s.scenarios, objective, minmax.x,
                               margin_per_s=spec.margin_per_s + spec.solver.feasibility_backoff_per_s)
+        clock.ipopt += sol.time_s
         notes.append(
             f"infeasible: the best worst case in the box is {minmax.worst_case_growth_rate:.4f} 1/s "
             f"(min-max optimum), above -margin = {-spec.margin_per_s:.4f} 1/s; IPOPT on min_mass: {sol.status}. "
             "Reported design: the min-max optimum (best found)."
         )
+        tv = time.perf_counter()
         v = s.verify(minmax.x, s.scenarios)
+        clock.verification += time.perf_counter() - tv
         best = NLPSolution(minmax.x, sol.z, sol.growth_bound_per_s, sol.status, sol.success, sol.iterations,
                            sol.time_s, sol.constraint_violation, sol.objective, sol.n_scenarios, sol.w)
-        return _result(s, objective, best, v, s.scenarios, 0, minmax.multistart, sol.time_s, t0, False, False,
-                       notes, baselines)
-    sol, v, scen, rounds, log, t_ip = _optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options)
+        return _result(s, objective, best, v, s.scenarios, 0, minmax.multistart, clock, t0, False, False,
+                       notes, baselines, report)
+    sol, v, scen, rounds, log = _optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options, clock)
     feasible = v.worst_case_growth_rate <= limit
     verified = feasible and _converged(v, spec) and _solver_ok(sol)
     if not feasible:
         notes.append(f"verified worst case {v.worst_case_growth_rate:.4f} 1/s violates -margin {-spec.margin_per_s} 1/s")
-    return _result(s, objective, sol, v, scen, rounds, log, t_ip, t0, feasible, verified, notes, baselines)
+    return _result(s, objective, sol, v, scen, rounds, log, clock, t0, feasible, verified, notes, baselines, report)
 
 
 def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: RunOptions) -> tuple[BaselineResult, ...]:
@@ -267,8 +382,30 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
     return tuple(out)
 
 
+class Designer:
+    """An explicit cache of one (host, spec): the built NLP, scenarios and dense grids.
+
+    Building the IPOPT solver (``casadi.nlpsol``) is the largest fixed cost of a design; the
+    scenario data are NLP parameters, so one built problem serves every run, objective and
+    multi-start of the same (host, spec). Pass a ``Designer`` to :func:`design_tmd` /
+    :func:`design_tmd_all` to reuse it; results then report ``setup_time_s = 0`` and the build
+    time stays in :attr:`build_time_s`. Not frozen: it owns the compiled ``casadi`` solver.
+    """
+
+    def __init__(self, host: SymbolicModel, spec: DesignSpec) -> None:
+        t0 = time.perf_counter()
+        self.setup = setup(host, spec)
+        self.build_time_s = time.perf_counter() - t0
+
+    def check(self, host: SymbolicModel, spec: DesignSpec) -> None:
+        """Raise unless this cache was built for exactly this host object and an equal spec."""
+        if host is not self.setup.host or spec != self.setup.spec:
+            raise ValueError("Designer was built for another host or spec; build a new one")
+
+
 def design_tmd(host: SymbolicModel, spec: DesignSpec, options: RunOptions = RunOptions(),
-               objective: str | None = None, with_baselines: bool = True) -> DesignResult:
+               objective: str | None = None, with_baselines: bool = True,
+               designer: Designer | None = None) -> DesignResult:
     """Robust TMD design for one objective (default: the spec's first) with verification.
 
     Parameters
@@ -283,26 +420,32 @@ def design_tmd(host: SymbolicModel, spec: DesignSpec, options: RunOptions = RunO
         ``"min_max_growth"`` or ``"min_mass"``; default ``spec.objectives[0]``.
     with_baselines
         Also compute the spec's baselines (same scenarios, same verification).
+    designer
+        A :class:`Designer` built for (host, spec) to reuse its NLP; default: build one.
     """
-    return design_tmd_all(host, spec, options, (objective or spec.objectives[0],), with_baselines)[0]
+    return design_tmd_all(host, spec, options, (objective or spec.objectives[0],), with_baselines, designer)[0]
 
 
 def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = RunOptions(),
-                   objectives: tuple[str, ...] | None = None, with_baselines: bool = True) -> tuple[DesignResult, ...]:
-    """Every objective of the spec (one setup, one NLP; min_mass reuses the min-max optimum)."""
+                   objectives: tuple[str, ...] | None = None, with_baselines: bool = True,
+                   designer: Designer | None = None) -> tuple[DesignResult, ...]:
+    """Every objective of the spec (one setup, one NLP; min_mass reuses the min-max optimum when
+    min_max_growth is among the objectives, else runs it internally and counts its time)."""
     objectives = tuple(objectives or spec.objectives)
-    s = setup(host, spec)
+    t_setup = 0.0
+    if designer is None:
+        designer = Designer(host, spec)
+        t_setup = designer.build_time_s
+    designer.check(host, spec)
+    s = designer.setup
     results: dict[str, DesignResult] = {}
-    minmax = None
-    for obj in objectives:
+    cache: dict = {}  # this call only
+    order = sorted(set(objectives), key=lambda o: o != "min_max_growth")  # min-max first: min_mass starts there
+    for obj in order:
         status(f"design {obj}", options)
-        if obj == "min_mass" and minmax is None:
-            minmax = run_objective(s, "min_max_growth", options)
-        r = run_objective(s, obj, options, minmax=minmax)
-        if obj == "min_max_growth":
-            minmax = r
+        r = run_objective(s, obj, options, minmax=results.get("min_max_growth"), cache=cache)
+        extra = {"setup_time_s": t_setup}
         if with_baselines:
-            base = run_baselines(s, obj, r.total_mass_ratio, options)
-            r = DesignResult(**{**{f: getattr(r, f) for f in r.__dataclass_fields__}, "baselines": base})
-        results[obj] = r
+            extra["baselines"] = run_baselines(s, obj, r.total_mass_ratio, options)
+        results[obj] = replace(r, **extra)
     return tuple(results[o] for o in objectives)

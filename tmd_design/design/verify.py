@@ -135,12 +135,14 @@ def verify_design(
     corners: np.ndarray,
     counts: Sequence[int],
     dense: ScenarioSet | None = None,
+    scenario_growth: np.ndarray | None = None,
 ) -> Verification:
     """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners).
 
-    ``dense`` may pass that grid precomputed (it must be the one ``axes, corners, counts`` give).
+    ``dense`` may pass that grid precomputed (it must be the one ``axes, corners, counts`` give);
+    ``scenario_growth`` the LAPACK growth rates of ``x`` on ``scen`` when already computed.
     """
-    g_s = ev.growth(x, scen)[0]
+    g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
     if dense is None:
         dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
     g_d = ev.growth(x, dense)[0]
