@@ -88,3 +88,20 @@ def test_solver_reuse_matches_fresh():
     r1 = solver.solve(25.0, 5.0, 1.0)
     r2 = solver.solve(25.0, 5.0, 1.0)
     assert r1.exponent_per_s == r2.exponent_per_s
+
+
+def test_strongly_decaying_monodromy_keeps_its_accuracy():
+    # With no drift (a = 0) the Floquet exponent is exactly the spectral abscissa, however long the
+    # period: here 5 s of a 1300 Hz system decaying at ~40 1/s, so the monodromy shrinks to e^-200.
+    # A single integration from the identity would lose it below the absolute tolerance; the
+    # segmented product keeps it (reference: LAPACK eigenvalues of the frozen state matrix).
+    from tmd_design.floquet import FloquetSolver
+    from tmd_design.models import friction_oscillator
+    from tmd_design.stability import spectral_abscissa
+
+    host = friction_oscillator({"kx_N_per_m": 11e5, "ky_N_per_m": 20e5, "kc_N_per_m": 10e5,
+                                "dx_N_s_per_m": 80.0, "dy_N_s_per_m": 80.0, "mu": 0.2})
+    exact = float(spectral_abscissa(np.array(host.state_function(host.parameter_vector()))))
+    r = FloquetSolver(host, "ky_N_per_m", "factor", {}, 1e-9).solve(1.0, 0.0, 0.2)
+    assert exact < -30
+    assert r.exponent_per_s == pytest.approx(exact, rel=1e-6)

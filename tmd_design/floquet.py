@@ -155,15 +155,17 @@ class FloquetSolver:
     def _integrator(self) -> ca.Function:
         n2 = 2 * self.model.n_dof
         w = self.omega_ref
-        s = ca.SX.sym("s")
-        prm = ca.SX.sym("prm", 3)  # r0, a, f
+        u = ca.SX.sym("u")
+        # r0, a, f, and the segment [s0, s0 + h] of the period (in periods) that u in [0, 1] spans.
+        prm = ca.SX.sym("prm", 5)
+        s = prm[3] + prm[4] * u
         r = prm[0] + prm[1] * ca.sin(2 * ca.pi * s)
         A = ca.substitute(self.model.state_matrix_expr, self.model.p, self._p_of(r))
         S = np.diag(np.r_[np.ones(n2 // 2), np.full(n2 // 2, 1.0 / w)])
         As = ca.mtimes(ca.mtimes(ca.DM(S), A), ca.DM(np.linalg.inv(S)))
         Phi = ca.SX.sym("Phi", n2, n2)
-        ode = ca.mtimes(As, Phi) / prm[2]
-        dae = {"x": ca.vec(Phi), "t": s, "p": prm, "ode": ca.vec(ode)}
+        ode = ca.mtimes(As, Phi) * prm[4] / prm[2]
+        dae = {"x": ca.vec(Phi), "t": u, "p": prm, "ode": ca.vec(ode)}
         opts = {
             "abstol": self.rtol,
             "reltol": self.rtol,
@@ -176,11 +178,26 @@ class FloquetSolver:
         """Exponents below this [1/s] are indistinguishable from 0 at the integration tolerance."""
         return 1e3 * self.rtol * frequency_hz
 
+    def segments(self, r0: float, amplitude: float, frequency_hz: float) -> int:
+        """Sub-intervals of the period, so that no segment grows or decays by more than e^2.
+
+        Each segment starts from the identity, so its entries stay O(1) and the absolute tolerance
+        never swamps a strongly decaying (or growing) monodromy matrix; the product of the
+        segment matrices is then accurate in relative terms.
+        """
+        sig, _ = self.frozen(r0, amplitude)
+        rate = float(np.max(np.abs(sig)))
+        return int(min(4096, max(1, np.ceil(rate / frequency_hz / 2.0))))
+
     def monodromy(self, r0: float, amplitude: float, frequency_hz: float) -> np.ndarray:
         """Phi(T) in the scaled state [q, q'/omega_ref] (same eigenvalues as in SI)."""
         n2 = 2 * self.model.n_dof
-        res = self._integrator(x0=np.eye(n2).ravel(order="F"), p=[r0, amplitude, frequency_hz])
-        return np.array(res["xf"]).reshape(n2, n2, order="F")
+        K = self.segments(r0, amplitude, frequency_hz)
+        Phi = np.eye(n2)
+        for k in range(K):
+            res = self._integrator(x0=np.eye(n2).ravel(order="F"), p=[r0, amplitude, frequency_hz, k / K, 1.0 / K])
+            Phi = np.array(res["xf"]).reshape(n2, n2, order="F") @ Phi
+        return Phi
 
     def frozen(self, r0: float, amplitude: float) -> tuple[np.ndarray, np.ndarray]:
         """Frozen-time spectral abscissa [1/s] at ``frozen_points`` phases of one period, and the
