@@ -26,20 +26,15 @@ from tmd_design.certificates import (
 )
 from tmd_design.certificates.polynomial import chebyshev_nodes, check_root_free, hurwitz_degree_bound
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
 
 W_REF = 2 * np.pi * 260.0
 KY = "ky_N_per_m"
 
 # Calibrated brake-moan host (contract, "calibrated brake-moan host"): growth 12.8 1/s at 260 Hz.
-CALIBRATED = {
-    "kx_N_per_m": 1431695.07, "ky_N_per_m": 2603081.94, "kc_N_per_m": 1301540.97,
-    "mu": 0.366279657, "dx_N_s_per_m": 32.6725636, "dy_N_s_per_m": 32.6725636,
-}
+CALIBRATED = dict(HIGH_EDGE)
 # Low-k_y-edge variant (contract, issue 10).
-LOW_EDGE = {
-    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
-    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
-}
+LOW_EDGE = dict(LOW_EDGE)
 
 
 def tmd_model(host_values: dict, dof: str = "y", ratios: tuple[float, float, float] = (0.05, 1.0, 0.1)):

@@ -21,13 +21,11 @@ from tmd_design.certificates import (
 )
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
 from tmd_design.spec.certificates import CertificatesSpec
+from tmd_design.reference_hosts import LOW_EDGE
 
 W_REF = 2 * np.pi * 260.0
 KY = "ky_N_per_m"
-LOW_EDGE = {
-    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
-    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
-}
+LOW_EDGE = dict(LOW_EDGE)
 SEED_DAMPED = {"mu": 0.2, "dx_N_s_per_m": 0.1, "dy_N_s_per_m": 0.1}
 
 

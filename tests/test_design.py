@@ -31,13 +31,12 @@ from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions
 from tmd_design.spec.design import DesignSpec
 from tmd_design.stability import spectral_abscissa
+from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
 
 S = 130154.097
 D_CAL = 2 * 0.01 * 1.0 * 2 * np.pi * 260  # 1 % modal damping at 260 Hz, m = 1 kg
-HIGH = dict(m_kg=1.0, kx_N_per_m=11 * S, ky_N_per_m=20 * S, kc_N_per_m=10 * S, mu=0.366279657,
-            dx_N_s_per_m=D_CAL, dy_N_s_per_m=D_CAL)
-LOW = dict(m_kg=1.0, kx_N_per_m=2367975.026, ky_N_per_m=2215240.636, kc_N_per_m=753252.8556, mu=0.1587894052,
-           dx_N_s_per_m=26.79150215, dy_N_s_per_m=26.79150215)
+HIGH = dict(HIGH_EDGE)
+LOW = dict(LOW_EDGE)
 QUIET = RunOptions(quiet=True)
 BOX = dict(mass_ratio=(0.01, 0.15), tuning_ratio=(0.5, 2.0), damping_ratio=(0.01, 0.30))
 

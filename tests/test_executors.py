@@ -18,12 +18,12 @@ from tmd_design.recipe import ModelRecipe, recipe_from_space
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
 from tmd_design.stability import neutral_tolerance, spectral_abscissa
+from tmd_design.reference_hosts import HIGH_EDGE
 
 QUIET = RunOptions(quiet=True)
 # Calibrated brake-moan host (contract): seed ratios 11:20:10 times s = 130154.097, 1 % damping at 260 Hz.
 S = 130154.097
-CALIBRATED = dict(kx_N_per_m=11 * S, ky_N_per_m=20 * S, kc_N_per_m=10 * S, mu=0.366279657,
-                  dx_N_s_per_m=32.6725636, dy_N_s_per_m=32.6725636)
+CALIBRATED = dict(HIGH_EDGE)
 TMD = TMDSpec(mass_ratio=0.05, tuning_ratio=1.0, damping_ratio=0.1, reference_frequency_hz=260.0)
 
 

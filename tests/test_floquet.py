@@ -12,11 +12,9 @@ from tmd_design.floquet import FloquetSolver, floquet, floquet_map
 from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions
 from tmd_design.stability import spectral_abscissa
+from tmd_design.reference_hosts import LOW_EDGE
 
-EDGE = {  # contract, issue 10: growth 12.8 1/s at 260 Hz
-    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
-    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
-}
+EDGE = dict(LOW_EDGE)  # contract, issue 10: growth 12.8 1/s at 260 Hz
 
 
 def _seed_monodromy_scipy() -> np.ndarray:

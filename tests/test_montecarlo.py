@@ -19,6 +19,7 @@ from tmd_design.parameters import ParameterSpace
 from tmd_design.progress import RunOptions
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
+from tmd_design.reference_hosts import LOW_EDGE
 
 QUIET = RunOptions(quiet=True)
 # Exact unstable k_y window of the undamped seed model at mu = 0.5 (contract, discriminant of the
@@ -27,8 +28,7 @@ WINDOW = (16.0 - np.sqrt(85.0), 16.0 + np.sqrt(85.0))
 P_EXACT = 2.0 * np.sqrt(85.0) / 30.0  # ky uniform on [0, 30]
 
 # Low-k_y-edge brake-moan host (contract, issue 10): growth 12.8 1/s at 260 Hz, m = 1 kg.
-EDGE = dict(kx_N_per_m=2367975.026, ky_N_per_m=2215240.636, kc_N_per_m=753252.8556, mu=0.1587894052,
-            dx_N_s_per_m=26.79150215, dy_N_s_per_m=26.79150215)
+EDGE = dict(LOW_EDGE)
 
 
 def mc(**kw) -> MonteCarloSpec:

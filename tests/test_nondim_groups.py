@@ -28,11 +28,11 @@ from tmd_design.nondim import (
 )
 from tmd_design.models import state_matrix
 from tmd_design.progress import RunOptions
+from tmd_design.reference_hosts import HIGH_EDGE
 
 QUIET = RunOptions(quiet=True)
 SEED = dict(m_kg=1.0, kx_N_per_m=11.0, ky_N_per_m=20.0, kc_N_per_m=10.0, alpha_deg=45.0)
-CALIBRATED = dict(m_kg=1.0, kx_N_per_m=1431695.07, ky_N_per_m=2603081.94, kc_N_per_m=1301540.97,
-                  mu=0.366279657, dx_N_s_per_m=32.6725636, dy_N_s_per_m=32.6725636)
+CALIBRATED = dict(HIGH_EDGE)
 
 
 @pytest.mark.parametrize("alpha", [20.0, 45.0, 70.0])

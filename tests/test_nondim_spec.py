@@ -12,9 +12,9 @@ from tmd_design.models import TMDAttachment
 from tmd_design.nondim import run_nondimensional
 from tmd_design.progress import RunOptions
 from tmd_design.spec.nondim import NondimensionalSpec
+from tmd_design.reference_hosts import HIGH_EDGE
 
-CALIBRATED = dict(m_kg=1.0, kx_N_per_m=1431695.07, ky_N_per_m=2603081.94, kc_N_per_m=1301540.97,
-                  mu=0.366279657, dx_N_s_per_m=32.6725636, dy_N_s_per_m=32.6725636)
+CALIBRATED = dict(HIGH_EDGE)
 W = 2 * np.pi * 260.0
 
 

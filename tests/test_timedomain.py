@@ -13,6 +13,7 @@ from scipy.linalg import expm
 
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
 from tmd_design.stability import spectral_abscissa
+from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
 from tmd_design.timedomain import (
     IntegratorOptions,
     ParameterVariation,
@@ -24,16 +25,10 @@ from tmd_design.timedomain import (
 )
 
 # Calibrated brake-moan host (contract: fsolve calibration, dominant eigenvalue 12.8 + i 2 pi 260).
-CALIBRATED = {
-    "kx_N_per_m": 1431695.07, "ky_N_per_m": 2603081.94, "kc_N_per_m": 1301540.97,
-    "mu": 0.366279657, "dx_N_s_per_m": 32.6725636, "dy_N_s_per_m": 32.6725636,
-}
+CALIBRATED = dict(HIGH_EDGE)
 
 # Low-k_y-edge variant (contract, issue 10): growth 12.8 1/s at 260 Hz; a 260 Hz TMD stabilises it.
-EDGE = {
-    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
-    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
-}
+EDGE = dict(LOW_EDGE)
 
 
 def _A(model, values=None):

@@ -121,3 +121,11 @@ def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
     top = np.take_along_axis(ev, order[:, :n], axis=-1)
     order2 = np.argsort(top.imag, axis=-1, kind="stable")
     return np.take_along_axis(top, order2, axis=-1)
+
+
+def spectrum_distance(a: np.ndarray, b: np.ndarray) -> float:
+    """Hausdorff distance between two eigenvalue sets (order-free, unlike sorting complex numbers,
+    whose order flips when real parts tie to rounding)."""
+    a, b = np.asarray(a).ravel(), np.asarray(b).ravel()
+    d = np.abs(a[:, None] - b[None, :])
+    return float(max(d.min(axis=1).max(), d.min(axis=0).max()))

@@ -9,6 +9,7 @@ import numpy as np
 from ..models import TMDAttachment, friction_oscillator, with_tmds
 from ..progress import RunOptions, status
 from ..spec.nondim import NondimensionalSpec
+from ..stability import spectrum_distance
 from .maps import collapse_check, design_map, pi_map
 from .pi_groups import pi_groups
 from .result import MarkedPoint, NondimensionalResult
@@ -24,9 +25,9 @@ def round_trip_errors(
     nd = nondimensionalise(model_values, family, tmds)
     model = with_tmds(friction_oscillator(model_values, family), tmds)
     A = model.state_matrices(model.parameter_vector()[None, :])[0]
-    lam_si = np.sort_complex(np.linalg.eigvals(A))
-    lam_nd = np.sort_complex(nd.omega0_rad_per_s * nd.eigenvalues())
-    eig_err = float(np.max(np.abs(lam_si - lam_nd)) / np.max(np.abs(lam_si)))
+    lam_si = np.linalg.eigvals(A)
+    lam_nd = nd.omega0_rad_per_s * nd.eigenvalues()
+    eig_err = spectrum_distance(lam_si, lam_nd) / float(np.max(np.abs(lam_si)))
     back, back_tmds = dimensionalise(nd)
     errs = [abs(back[k] - float(v)) / max(abs(float(v)), 1e-300) for k, v in model_values.items() if v != 0]
     for a, b in zip(tmds, back_tmds):
