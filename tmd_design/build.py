@@ -14,7 +14,7 @@ from .spec.model import FrictionModelSpec, MatrixModelSpec, TMDSpec
 
 def _matrix(value, label: str, base_dir: Path) -> np.ndarray:
     if isinstance(value, str):
-        path = (base_dir / value).resolve()
+        path = base_dir / value
         if not path.exists():
             raise ProblemError(f"model.{label}: matrix file not found: {path}")
         try:

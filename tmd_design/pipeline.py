@@ -137,7 +137,7 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
     ``executor`` (see :mod:`tmd_design.executors`) overrides the executors named in the problem.
     """
     name = problem.name or Path(located.source).stem
-    base_dir = Path(located.source).resolve().parent
+    base_dir = Path(located.source).parent  # relative paths in a report read better than absolute
     r = _Run(name, options)
     t0 = time.perf_counter()
     host, drift_target = build_host(problem.model, base_dir)

@@ -71,12 +71,14 @@ def verdict_markdown(v: dict) -> str:
     )
     if v["certified_decay_rate_1_per_s"] is not None:
         a, b = v["certified_interval_factor"]
+        lines.append("")
         lines.append(
             f"Certificate (nominal TMD, frozen time): spectral abscissa <= -{v['certified_decay_rate_1_per_s']:.6g} 1/s "
             f"for every drift factor r in [{a:g}, {b:g}], not only at samples."
         )
     if v.get("arbitrary_variation_interval_factor"):
         a, b = v["arbitrary_variation_interval_factor"]
+        lines.append("")
         lines.append(
             f"Arbitrarily fast drift is certified (common Lyapunov function) only within r in [{a:.4f}, {b:.4f}] "
             f"(decay rate {_f(v['arbitrary_variation_decay_rate_1_per_s'])} 1/s); periodic drift is checked by "
@@ -101,9 +103,11 @@ def verdict_markdown(v: dict) -> str:
                 verdict_seed = "does not stabilise this model and is no better than no TMD"
             else:
                 verdict_seed = "does not stabilise this model over the drift range"
+            lines.append("")
             lines.append(f"The seed's recommended TMD (5 % mass, 10 % damping, tuning ratio 1) {verdict_seed}: "
                          f"worst case {seed:+.4g} 1/s against {_f(bare, '+.4g')} 1/s without a TMD.")
     for k, o in v["other_objectives"].items():
+        lines.append("")
         lines.append(f"`{k}`: total mass ratio {o['total_mass_ratio']:.4f}, verified worst case "
                      f"{o['worst_case_growth_rate']:.4g} 1/s, {'feasible' if o['feasible'] else 'INFEASIBLE'}.")
     if v.get("time_domain_diverged"):
