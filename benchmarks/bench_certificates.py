@@ -29,17 +29,13 @@ from tmd_design.certificates import (
     widest_stable_half_width,
 )
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.reference_hosts import HIGH_EDGE
+from tmd_design.reference_hosts import LOW_EDGE as REF_LOW_EDGE
 
 W_REF = 2 * np.pi * 260.0
 KY = "ky_N_per_m"
-CALIBRATED = {
-    "kx_N_per_m": 1431695.07, "ky_N_per_m": 2603081.94, "kc_N_per_m": 1301540.97,
-    "mu": 0.366279657, "dx_N_s_per_m": 32.6725636, "dy_N_s_per_m": 32.6725636,
-}
-LOW_EDGE = {
-    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
-    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
-}
+CALIBRATED = dict(HIGH_EDGE)
+LOW_EDGE = dict(REF_LOW_EDGE)
 
 
 def _tmd(host: dict, dof: str = "y", ratios: tuple[float, float, float] = (0.05, 1.0, 0.1)):
@@ -74,6 +70,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--repeats", type=int, default=7)
     ap.add_argument("--no-lmi", action="store_true")
+    ap.add_argument("--out", default=str(pathlib.Path(__file__).with_name("results_certificates.json")))
     args = ap.parse_args()
     rows = []
     for name, model, w, iv in cases():
@@ -133,7 +130,7 @@ def main() -> None:
         "machine": platform.machine(),
         "cases": rows,
     }
-    path = pathlib.Path(__file__).with_name("results_certificates.json")
+    path = pathlib.Path(args.out)
     path.write_text(json.dumps(out, indent=2))
     print(f"wrote {path}")
 

@@ -37,15 +37,9 @@ from tmd_design.design.verify import verify_design
 from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions
 from tmd_design.spec.design import DesignSpec
+from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
 
-S = 130154.097
-D_CAL = 2 * 0.01 * 2 * np.pi * 260
-HOSTS = {
-    "high_ky_edge": dict(m_kg=1.0, kx_N_per_m=11 * S, ky_N_per_m=20 * S, kc_N_per_m=10 * S, mu=0.366279657,
-                         dx_N_s_per_m=D_CAL, dy_N_s_per_m=D_CAL),
-    "low_ky_edge": dict(m_kg=1.0, kx_N_per_m=2367975.026, ky_N_per_m=2215240.636, kc_N_per_m=753252.8556,
-                        mu=0.1587894052, dx_N_s_per_m=26.79150215, dy_N_s_per_m=26.79150215),
-}
+HOSTS = {"high_ky_edge": dict(HIGH_EDGE), "low_ky_edge": dict(LOW_EDGE)}
 QUIET = RunOptions(quiet=True)
 
 

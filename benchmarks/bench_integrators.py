@@ -36,11 +36,9 @@ from scipy.linalg import expm
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
 from tmd_design.timedomain.integrate import parameter_expressions
 from tmd_design.timedomain.scenarios import ParameterVariation, preset_expression
+from tmd_design.reference_hosts import LOW_EDGE
 
-EDGE = {
-    "kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556,
-    "mu": 0.1587894052, "dx_N_s_per_m": 26.79150215, "dy_N_s_per_m": 26.79150215,
-}
+EDGE = dict(LOW_EDGE)
 
 
 def _tmd_model():
@@ -107,6 +105,7 @@ def run_problem(name, model, values, variations, duration, rtol, repeats):
     def record(method, setup_s, times, zs, extra=""):
         err = float(np.abs(zs - ref).max() / scale)
         rows.append({"problem": name, "method": method, "setup_s": setup_s, "median_s": statistics.median(times),
+                     "min_s": min(times), "max_s": max(times), "repeats": len(times),
                      "rel_error": err, "reference": ref_kind, "note": extra})
 
     dae = {"x": z, "t": tau, "ode": ca.mtimes(As, z)}
@@ -147,7 +146,10 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--rtol", type=float, default=1e-8)
     ap.add_argument("--out", type=pathlib.Path, default=pathlib.Path(__file__).with_name("results_integrators.json"))
+    ap.add_argument("--quick", action="store_true", help="2 repeats")
     args = ap.parse_args()
+    if args.quick:
+        args.repeats = 2
     rows = []
     for prob in problems():
         rows += run_problem(*prob, rtol=args.rtol, repeats=args.repeats)

@@ -38,9 +38,9 @@ from tmd_design.progress import RunOptions
 from tmd_design.recipe import recipe_from_space
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
+from tmd_design.reference_hosts import LOW_EDGE
 
-EDGE = dict(kx_N_per_m=2367975.026, ky_N_per_m=2215240.636, kc_N_per_m=753252.8556, mu=0.1587894052,
-            dx_N_s_per_m=26.79150215, dy_N_s_per_m=26.79150215)
+EDGE = dict(LOW_EDGE)
 
 
 def setup(samples: int, chunk: int):
@@ -83,6 +83,7 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=3)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--chunk", type=int, default=4096)
+    ap.add_argument("--out", default=str(Path(__file__).with_name("results_monte_carlo.json")))
     args = ap.parse_args()
     space, spec = setup(args.samples, args.chunk)
     quiet = RunOptions(quiet=True)
@@ -134,7 +135,7 @@ def main() -> None:
     out = {"machine": platform.platform(), "cpu_count": os.cpu_count(), "load_average_before": list(load_before),
            "load_average_after": list(os.getloadavg()), "samples": args.samples, "repeats": args.repeats,
            "chunk_size": args.chunk, "rows": rows}
-    Path(__file__).with_name("results_monte_carlo.json").write_text(json.dumps(out, indent=2))
+    Path(args.out).write_text(json.dumps(out, indent=2))
     if not all(row["identical_to_serial"] for row in rows):
         raise SystemExit("executors disagree")
 

@@ -1,0 +1,430 @@
+"""The benchmark suite in one command: runs every benchmark, writes RESULTS.md and RESULTS.json.
+
+Run from the repository root::
+
+    python benchmarks/run_all.py            # full run (about 20-30 min on 2 cores), writes benchmarks/
+    python benchmarks/run_all.py --quick    # smoke run (a few minutes), writes to a temp folder
+    python benchmarks/run_all.py --only design_baselines sweep   # a subset
+
+Each benchmark runs as its own subprocess (a crash or a hang of one is recorded and the rest go
+on) and writes its ``results_<name>.json``; this script collects them into ``RESULTS.json`` and
+renders ``RESULTS.md``: machine, versions, BLAS, date, a table per benchmark (median and spread
+over repeats) and a closing note with the headline ratios, computed from the data. Nothing here
+asserts a time; benchmarks are never tests.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import json
+import pathlib
+import subprocess
+import sys
+import tempfile
+import time
+from typing import Any
+
+from _common import HERE, ROOT, machine, versions, write_json
+
+# name -> (script, full args, quick args, timeout in s)
+BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
+    "design_baselines": ("bench_design_baselines.py", [], ["--quick"], 1800),
+    "design": ("bench_design.py", ["--repeats", "3"], ["--repeats", "1", "--quick"], 1800),
+    "sweep": ("bench_sweep.py", [], ["--quick"], 900),
+    "integrators": ("bench_integrators.py", ["--repeats", "5"], ["--quick"], 900),
+    "scaling": ("bench_scaling.py", [], ["--quick"], 2400),
+    "end_to_end": ("bench_end_to_end.py", [], ["--quick"], 1800),
+    "certificates": ("bench_certificates.py", ["--repeats", "5"], ["--repeats", "1", "--no-lmi"], 900),
+    "monte_carlo": ("bench_monte_carlo.py", ["--repeats", "3"], ["--repeats", "1", "--samples", "20000"], 900),
+}
+
+
+def run_bench(name: str, quick: bool, out_dir: pathlib.Path) -> dict[str, Any]:
+    script, full, fast, timeout = BENCHES[name]
+    out = out_dir / f"results_{name}.json"
+    cmd = [sys.executable, str(HERE / script), *(fast if quick else full), "--out", str(out)]
+    t0 = time.perf_counter()
+    print(f"[run_all] {name}: {' '.join(cmd[1:])}", flush=True)
+    try:
+        p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+        status = "ok" if p.returncode == 0 else f"failed (exit {p.returncode})"
+        log = p.stdout[-3000:] + ("\n" + p.stderr[-2000:] if p.returncode else "")
+    except subprocess.TimeoutExpired as exc:
+        status, log = f"timeout after {timeout:.0f} s", str(exc.stdout or "")[-3000:]
+    wall = time.perf_counter() - t0
+    data = json.loads(out.read_text()) if status == "ok" and out.exists() else None
+    print(f"[run_all] {name}: {status} in {wall:.0f} s", flush=True)
+    return {"status": status, "wall_s": wall, "command": " ".join(["python", *cmd[1:]]), "log_tail": log, "data": data}
+
+
+# ---------------------------------------------------------------- rendering helpers
+def f(x, fmt=".3g") -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return "yes" if x else "no"
+    if isinstance(x, (int, float)):
+        return format(x, fmt)
+    return str(x)
+
+
+def table(head: list[str], rows: list[list[Any]]) -> str:
+    out = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def t_spread(st: dict | None) -> str:
+    if not st:
+        return "-"
+    if st.get("repeats", 1) <= 1:
+        return f"{st['median_s']:.3g} (n=1)"
+    return f"{st['median_s']:.3g} [{st['min_s']:.3g}, {st['max_s']:.3g}] (n={st['repeats']})"
+
+
+# ---------------------------------------------------------------- per benchmark sections
+def sec_design_baselines(d: dict) -> tuple[str, list[str]]:
+    lines, head = [], []
+    s = d["settings"]
+    lines.append(f"Problem `{d['problem']}` (design section verbatim; margin {s['margin_per_s']} 1/s), "
+                 f"{s['scenarios']} optimisation scenarios, {s['dense_points']} dense verification points. Every answer "
+                 "is verified by the same dense LAPACK check. Time: median [min, max] over repeats where repeated; grid "
+                 "time includes the (shared) grid evaluation. Ratio = method time / designer time; "
+                 "delta worst = method's verified worst case minus the designer's (positive: designer better).")
+    lines.append(f"PyGRANSO: {'available' if d['pygranso']['available'] else 'NOT available'} ({d['pygranso']['note']}).")
+    for obj, rows in d["objectives"].items():
+        des = rows["designer"]
+        body = []
+        for name, r in rows.items():
+            if "error" in r:
+                body.append([name, "error", "-", "-", "-", "-", "-", r["error"][:80]])
+                continue
+            note = r.get("solver_status") or r.get("message") or (f"{r['points']} designs" if "points" in r else "")
+            if "termination_code" in r:
+                note = f"termination {r['termination_code']}, {r['iters']} iterations"
+            if "nfev" in r:
+                note = f"nfev {r['nfev']} (vectorised population calls)"
+            body.append([name, t_spread(r.get("timing")) if "timing" in r else f(r["time_s"]),
+                         f(r.get("time_ratio_vs_designer", 1.0), ".2f"), f(r["worst_case_growth_rate"], ".4f"),
+                         f(r.get("worst_minus_designer_per_s", 0.0), "+.4f"), f(r["total_mass_ratio"], ".4f"),
+                         f(r["feasible"]), note])
+        lines.append(f"**Objective `{obj}`**\n\n" + table(
+            ["method", "time [s]", "ratio", "verified worst [1/s]", "delta worst [1/s]", "mass ratio",
+             f"meets -{s['margin_per_s']} 1/s", "note"], body))
+        # headlines
+        tg = {k: r for k, r in rows.items() if k.startswith("grid_") and "error" not in r}
+        for k, r in rows.items():
+            if k == "designer" or "error" in r:
+                continue
+            ahead_t = r["time_ratio_vs_designer"] > 1.0
+            if obj == "min_max_growth":
+                ahead_q = r["worst_minus_designer_per_s"] > 1e-3
+                q = f"worst case {r['worst_minus_designer_per_s']:+.4f} 1/s vs designer"
+            else:
+                ahead_q = (not r["feasible"]) or r["mass_minus_designer"] > 1e-4
+                q = (f"mass {r['mass_minus_designer']:+.4f} vs designer, "
+                     f"{'meets' if r['feasible'] else 'VIOLATES'} the margin after verification")
+            head.append(f"`{obj}` vs {k}: time ratio {r['time_ratio_vs_designer']:.2f}, {q}"
+                        + ("" if (ahead_t or ahead_q) else " -- designer NOT ahead")
+                        + ("" if ahead_t else " (baseline faster)") + ("" if ahead_q else " (same or better answer)"))
+        del tg, des
+    return "\n\n".join(lines), head
+
+
+def sec_design(d: dict) -> tuple[str, list[str]]:
+    body = []
+    for host, objs in d["hosts"].items():
+        for obj, e in objs.items():
+            o, de = e["optimiser"], e["differential_evolution"]
+            t_opt = o.get("warm_time_s_median", o.get("time_s_median"))
+            t_cold = o.get("cold_call_time_s_median", t_opt)
+            grids = ", ".join(f"{k}^3: {g['time_s']:.2f} s / {g['worst_case_growth_rate']:.3f}" for k, g in e["grid"].items())
+            body.append([host, obj, f(t_opt), f(t_cold), f(o["worst_case_growth_rate"], ".4f"), f(o["total_mass_ratio"], ".4f"),
+                         f(de["time_s_median"]), f(de["worst_case_growth_rate"], ".4f"), grids])
+    txt = ("From `bench_design.py` (margin 0, both calibrated hosts; owned by the designer's maintainers). "
+           "warm = prepared designer reused, cold = a fresh `design_tmd` call; DE = differential_evolution.\n\n"
+           + table(["host", "objective", "designer warm [s]", "designer cold [s]", "worst [1/s]", "mass", "DE [s]",
+                    "DE worst [1/s]", "grid time / worst"], body))
+    return txt, []
+
+
+def sec_sweep(d: dict) -> tuple[str, list[str]]:
+    body = [[r["case"], f(r["batched"]["evals_per_s"], ",.0f"), t_spread(r["batched"]), f(r["loop"]["evals_per_s"], ",.0f"),
+             f(r["loop_prebuilt_matrices"]["evals_per_s"], ",.0f"), f(r["lapack_floor"]["evals_per_s"], ",.0f"),
+             f(r["speedup_batched_vs_loop"], ".1f"), f(r["batched_fraction_of_lapack_floor"], ".2f")] for r in d["rows"]]
+    m = d["map"]
+    txt = (f"{d['rows'][0]['points']} points batched, {d['rows'][0]['loop_points']} in the loops. floor = stacked "
+           "numpy eigvals on prebuilt matrices (one LAPACK geev per matrix, no Python per point): the physical limit.\n\n"
+           + table(["case", "batched evals/s", "batched time [s]", "per-point loop evals/s", "loop, prebuilt A, evals/s",
+                    "LAPACK floor evals/s", "batched / loop", "batched / floor"], body)
+           + f"\n\n**Map** {m['grid'][0]} x {m['grid'][1]} (mass ratio x damping ratio) x {m['grid'][2]} drift samples = "
+           f"{m['evaluations']:,} spectral abscissae end to end: batched {t_spread(m['batched'])} s "
+           f"({m['batched']['evals_per_s']:,.0f} /s); per-point loop {m['loop_extrapolated_s']:.1f} s "
+           f"(extrapolated from {m['loop_subset']['points']} points), speed-up {m['speedup_batched_vs_loop']:.1f}x. "
+           f"Best map point: mass ratio {m['best_point']['mass_ratio']:.3f}, damping ratio {m['best_point']['damping_ratio']:.3f}, "
+           f"worst growth {m['best_point']['worst_growth_rate']:.2f} 1/s; stable fraction {m['stable_fraction']:.3f}.")
+    head = [f"spectral abscissa, {r['case']}: batched {r['batched']['evals_per_s']:,.0f}/s = "
+            f"{r['speedup_batched_vs_loop']:.1f}x the per-point loop, {r['batched_fraction_of_lapack_floor']:.2f} of the LAPACK floor"
+            for r in d["rows"]]
+    head.append(f"100 x 100 x 41 map: {m['batched']['median_s']:.2f} s batched vs ~{m['loop_extrapolated_s']:.0f} s per-point "
+                f"loop ({m['speedup_batched_vs_loop']:.1f}x)")
+    return txt, head
+
+
+def sec_integrators(d: dict) -> tuple[str, list[str]]:
+    body = [[r["problem"], r["method"], f(1e3 * r["setup_s"], ".2f"),
+             f"{1e3 * r['median_s']:.3g} [{1e3 * r.get('min_s', r['median_s']):.3g}, {1e3 * r.get('max_s', r['median_s']):.3g}]",
+             f(r["rel_error"], ".2e"), r["reference"], r["note"]] for r in d["rows"]]
+    head = []
+    for prob in dict.fromkeys(r["problem"] for r in d["rows"]):
+        rows = [r for r in d["rows"] if r["problem"] == prob]
+        acc = [r for r in rows if r["rel_error"] < 1e-4] or rows
+        best = min(acc, key=lambda r: r["median_s"])
+        sc = [r for r in acc if r["method"].startswith("scipy")]
+        ratio = f", {min(r['median_s'] for r in sc) / best['median_s']:.1f}x faster than the best scipy" if sc and not best["method"].startswith("scipy") else ""
+        head.append(f"integrators, {prob}: fastest with rel. error < 1e-4 is {best['method']} "
+                    f"({1e3 * best['median_s']:.2f} ms{ratio})")
+    txt = (f"rtol {d['rtol']}, median [min, max] of {d['repeats']} repeats in ms; error = max abs deviation / max |reference|.\n\n"
+           + table(["problem", "method", "setup [ms]", "time [ms]", "rel. error", "reference", "note"], body))
+    return txt, head
+
+
+def verified_slope(rows: list[dict]) -> float | None:
+    import numpy as np
+
+    ok = [(r["size"], r["time_s"]) for r in rows if r.get("status") == "ok" and r.get("verified")]
+    if len(ok) < 2:
+        return None
+    return float(np.polyfit(np.log([a for a, _ in ok]), np.log([b for _, b in ok]), 1)[0])
+
+
+def sec_scaling(d: dict) -> tuple[str, list[str]]:
+    parts, head = [], []
+    labels = {"drift_samples": "drift samples", "tmds": "number of TMDs (tolerance corners as scenarios)",
+              "tmds_no_tolerance_corners": "number of TMDs (no tolerance corners)", "host_dofs": "host DOFs (chain model)"}
+    for key, label in labels.items():
+        ax = d[key]
+        body = []
+        for r in ax["rows"]:
+            if r.get("status") != "ok":
+                body.append([r["size"], r["status"], "-", "-", "-", "-", r.get("message", "")[:120]])
+                continue
+            ms = ", ".join(f"{m['status'].replace('Solve_', '')}/{m['iterations']}" for m in r.get("multistart", []))
+            body.append([r["size"], t_spread(r.get("timing")) if "timing" in r else f(r["time_s"]), f(r["solver_time_s"]),
+                         r["n_scenarios"], f(r["worst_case_growth_rate"], ".3f"), f"{r['solver_status']}, verified {f(r['verified'])}",
+                         f"starts (status/iter): {ms}; exchange rounds {r['exchange_rounds']}"])
+        sv = verified_slope(ax["rows"])
+        parts.append(f"**{label}** (fitted log-log slope {f(ax['slope'], '.2f')} over the finished cases, "
+                     f"{f(sv, '.2f')} over the verified ones)\n\n"
+                     + table(["size", "time [s]", "IPOPT [s]", "scenarios", "worst [1/s]", "status", "detail"], body))
+        head.append(f"designer time vs {label}: log-log slope {f(ax['slope'], '.2f')} (finished cases), "
+                    f"{f(sv, '.2f')} (verified cases)")
+        bad = [r for r in ax["rows"] if r.get("status") != "ok" or not r.get("verified", True)]
+        if bad:
+            head.append(f"{label}: " + "; ".join(
+                f"size {r['size']}: {r.get('status')}" + (f" ({r.get('solver_status')}, not verified)" if r.get("status") == "ok" else "")
+                for r in bad))
+    p = d["profile"]
+    body = [[x["function"], f(x["own_s"], ".3f"), f(x["cumulative_s"], ".3f"), x["calls"]] for x in p["top_own_time"][:10]]
+    body2 = [[x["function"], f(x["cumulative_s"], ".3f"), x["calls"]] for x in p["top_cumulative"][:10]]
+    parts.append(f"**Profile** ({p['case']}; total {p['total_s']:.2f} s under cProfile, IPOPT {p['ipopt_s']:.2f} s)\n\n"
+                 + table(["function (own time)", "own [s]", "cumulative [s]", "calls"], body)
+                 + "\n\n" + table(["designer step", "cumulative [s]", "calls"], body2))
+    return "\n\n".join(parts), head
+
+
+def sec_end_to_end(d: dict) -> tuple[str, list[str]]:
+    body = [[r["problem"], t_spread(r["timing"]), f(r["peak_rss_mib"], ".0f"), ",".join(map(str, r["returncodes"]))]
+            for r in d["rows"]]
+    slow = max(d["rows"], key=lambda r: r["wall_s"])
+    big = max(d["rows"], key=lambda r: r["peak_rss_mib"])
+    head = [f"end to end: slowest shipped problem {slow['problem']} {slow['wall_s']:.1f} s; largest peak RSS "
+            f"{big['peak_rss_mib']:.0f} MiB ({big['problem']})"]
+    return ("`python -m tmd_design FILE --out TMP --quiet`, wall time [s] median [min, max] (problems under 20 s "
+            "repeated 3 times), peak RSS of the run. " + d.get("note", "") + "\n\n"
+            + table(["problem", "wall [s]", "peak RSS [MiB]", "exit"], body)), head
+
+
+def sec_certificates(d: dict) -> tuple[str, list[str]]:
+    body = []
+    for r in d["cases"]:
+        ms = r["median_seconds"]
+        body.append([r["case"], str(r["interval_factor"]), f(r["certified"]), f(r["certified_decay_rate_1_per_s"], ".6g"),
+                     f(r["grid_decay_rate_1_per_s"], ".6g"), f(1e3 * ms["certificate_total"], ".2f"), f(1e3 * ms["grid_20001"], ".1f")])
+    return (f"Frozen-time interval certificate vs a 20001-point LAPACK grid, median of {d['repeats']} (ms).\n\n"
+            + table(["case", "interval r", "certified", "certified decay [1/s]", "grid decay [1/s]", "certificate [ms]",
+                     "grid [ms]"], body)), []
+
+
+def sec_monte_carlo(d: dict) -> tuple[str, list[str]]:
+    body = [[r["executor"], f"{r['median_s']:.3g} [{r['spread_s'][0]:.3g}, {r['spread_s'][1]:.3g}]", f(r["evals_per_s"], ",.0f"),
+             f(r["speedup_vs_serial"], ".2f"), f(r["startup_and_first_run_s"], ".2f"), f(r["identical_to_serial"]),
+             f(r["contention_probe"]["cores_used"], ".2f")] for r in d["rows"]]
+    return (f"{d['samples']:,} spectral abscissae per run (3-DOF host + TMD), median [min, max] of {d['repeats']}.\n\n"
+            + table(["executor", "time [s]", "evals/s", "speed-up", "start-up [s]", "identical", "cores used"], body)), []
+
+
+SECTIONS = {
+    "design_baselines": ("1. Robust design on the shipped brake-moan problem", sec_design_baselines),
+    "design": ("1b. Designer vs DE and grids on both calibrated hosts (bench_design.py)", sec_design),
+    "sweep": ("2. Spectral abscissa throughput", sec_sweep),
+    "integrators": ("3. Integrators", sec_integrators),
+    "scaling": ("4. Scaling of the designer", sec_scaling),
+    "end_to_end": ("5. End to end", sec_end_to_end),
+    "certificates": ("6. Stability certificates", sec_certificates),
+    "monte_carlo": ("7. Monte Carlo executors", sec_monte_carlo),
+}
+
+
+def tmd_ratio(rows: list[dict]) -> str:
+    t = {r["size"]: r["time_s"] for r in rows if r.get("status") == "ok"}
+    return f"{t[2] / t[1]:.0f}x" if 1 in t and 2 in t else "(not measured)"
+
+
+def closing_note(results: dict) -> str:
+    """Interpretation that depends on the numbers: written only when the data say so."""
+    out = []
+    db = results.get("design_baselines", {}).get("data")
+    if db:
+        mm, ms = db["objectives"].get("min_max_growth", {}), db["objectives"].get("min_mass", {})
+        faster = [k for k, r in mm.items() if k != "designer" and "error" not in r and r["time_ratio_vs_designer"] < 1
+                  and abs(r["worst_minus_designer_per_s"]) < 0.01]
+        if faster:
+            out.append(
+                f"- **Where the designer is not ahead:** on `min_max_growth` {', '.join(faster)} reached the same verified "
+                "worst case (within 0.01 1/s) in less time. The shipped problem has three design variables and its min-max optimum "
+                "sits on the mass upper bound with a simple active set, so a local method with finite differences on "
+                "the nonsmooth max happened to converge from the box centre; the designer spends its time on what the hurried user skips: three starts, the exchange loop "
+                "and the dense verification/sensitivity report inside its timing. Its advantage there is the guarantee, "
+                "not speed.")
+        infeas = [k for k, r in ms.items() if k != "designer" and "error" not in r and not r["feasible"]]
+        if infeas:
+            out.append(f"- On `min_mass` {', '.join(infeas)} returned designs that VIOLATE the -margin constraint once verified "
+                       "densely: they optimise on the 21 drift samples only and stop on the constraint boundary, where the "
+                       "dense grid finds a worse drift value; the designer's exchange loop closes that gap.")
+        heavier = [k for k, r in ms.items() if k != "designer" and "error" not in r and r["feasible"]
+                   and r["mass_minus_designer"] > 1e-4]
+        if heavier:
+            out.append(f"- Feasible but heavier than the designer on `min_mass`: {', '.join(heavier)}.")
+        lighter = [k for k, r in ms.items() if k != "designer" and "error" not in r and r["feasible"]
+                   and r["mass_minus_designer"] <= 1e-4 and r["time_ratio_vs_designer"] < 1]
+        if lighter:
+            out.append(f"- **Designer not ahead on `min_mass`:** {', '.join(lighter)} found a verified-feasible design as light "
+                       "in less time.")
+    sc = results.get("scaling", {}).get("data")
+    if sc:
+        bad = [r for r in sc["host_dofs"]["rows"] if r.get("status") != "ok" or not r.get("verified", True)]
+        if bad:
+            out.append("- **Host size is the designer's weak axis:** " + "; ".join(
+                f"n = {r['size']}: " + (f"finished but NOT verified ({r.get('solver_status')})" if r.get("status") == "ok"
+                                        else r.get("status"))
+                for r in bad)
+                + ". There the time is IPOPT's (iteration cap reached from every start, or the time limit): the NLP "
+                "matches the degree-2(n+1) characteristic polynomial with n+1 lifted quadratic factors per scenario, "
+                "and its iteration count, not LAPACK, sets the slope (whether conditioning of the coefficient map or "
+                "nonconvexity is the cause was not isolated). What would change it: a modal reduction of the host to the "
+                "few modes near the reference frequency before the NLP (the polynomial degree then stays 2(k+1)), or a "
+                "direct eigenvalue-sensitivity formulation for large hosts; a grid or DE does not depend on n beyond the "
+                "O(n^3) eigenvalue cost.")
+        tb = [r for k in ("tmds", "tmds_no_tolerance_corners") for r in sc[k]["rows"] if r.get("status") != "ok"]
+        if tb:
+            out.append("- **Number of TMDs is a weak axis too:** " + ", ".join(
+                f"{r['size']} TMDs: {r['status']} ({r.get('message', '')})" for r in tb)
+                + f"; 2 TMDs take {tmd_ratio(sc['tmds']['rows'])} the 1-TMD time (tolerance corners as scenarios). Each TMD adds a "
+                "DOF (polynomial degree +2, one more quadratic factor per scenario) and three variables; IPOPT "
+                "iterations grow with them. A grid would need R^9 designs for 3 TMDs, DE stays usable.")
+        p = sc.get("profile")
+        if p:
+            build = next((x["cumulative_s"] for x in p["top_cumulative"] if "formulation.py" in x["function"]
+                          and "__init__" in x["function"]), None)
+            eig = next((x["own_s"] for x in p["top_own_time"] if "eigvals" in x["function"]), None)
+            out.append(f"- Where the designer's time goes ({p['case']}, {p['total_s']:.2f} s under cProfile): NLP "
+                       f"construction {f(build, '.2f')} s, IPOPT {p['ipopt_s']:.2f} s, LAPACK eigvals (screening, "
+                       f"verification, sensitivity) {f(eig, '.2f')} s. Fewer scenarios per solve (exchange loop instead of "
+                       "all tolerance corners) or reusing the built NLP across calls would change the constant; the "
+                       "drift-sample slope (~1, rising at 161 samples with IPOPT iterations) is set by IPOPT.")
+        out.append(f"- Scenario count drives the time: drift-sample slope {f(sc['drift_samples']['slope'], '.2f')}; the TMD "
+                   f"axis (slope {f(sc['tmds']['slope'], '.2f')}) mixes more variables, a higher polynomial degree and (with "
+                   "tolerance corners as scenarios) 4^n + 1 corners per drift sample.")
+    return "\n".join(out)
+
+
+def render(results: dict, meta: dict) -> str:
+    md = [f"# Benchmark results{' (QUICK smoke run: fewer repeats and sizes)' if meta['quick'] else ''}", "",
+          f"Generated {meta['date']} by `{meta['command']}` in {meta['wall_s'] / 60:.1f} min. Regenerate with "
+          "`python benchmarks/run_all.py` (add `--quick` for a smoke run). Benchmarks are measurements, never test "
+          "assertions.", ""]
+    m, v = meta["machine"], meta["versions"]
+    md += ["## Machine and versions", "",
+           table(["item", "value"], [["platform", m["platform"]], ["CPU", m["cpu"]], ["cores", m["cores"]],
+                                     ["memory [GiB]", m["memory_gib"]], ["load average at start", m["load_average"]],
+                                     ["BLAS", json.dumps(m["blas"].get("numpy_blas"))],
+                                     ["BLAS threads", json.dumps(m["blas"].get("threadpools"))],
+                                     ["OPENBLAS_CORETYPE", m["blas"].get("OPENBLAS_CORETYPE")]]
+                 + [[k, val] for k, val in v.items()]), ""]
+    heads, sections = [], []
+    for name, (title, fn) in SECTIONS.items():
+        if name not in results:
+            continue
+        r = results[name]
+        sections.append(f"## {title}\n\n`{r['command']}` -- {r['status']}, {r['wall_s']:.0f} s\n")
+        if r["data"] is None:
+            sections.append("No results: " + r["status"] + "\n\n```\n" + r["log_tail"][-1500:] + "\n```\n")
+            heads.append(f"{name}: {r['status']}")
+            continue
+        try:
+            txt, h = fn(r["data"])
+        except Exception as exc:  # a changed JSON layout must not lose the other sections
+            txt, h = f"Could not render ({type(exc).__name__}: {exc}); see RESULTS.json.", []
+        sections.append(txt + "\n")
+        heads += h
+    md += ["## Headline", ""] + [f"- {h}" for h in heads] + [""]
+    md += sections
+    note = closing_note(results)
+    md += ["## Closing note", "", note or "- No case where the designer is behind a baseline was found in this run.", ""]
+    return "\n".join(md)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="smoke run: fewer repeats/sizes (a few minutes)")
+    ap.add_argument("--only", nargs="*", choices=list(BENCHES), help="run only these benchmarks")
+    ap.add_argument("--out-dir", type=pathlib.Path, default=None,
+                    help="where results_*.json, RESULTS.md and RESULTS.json go (default: benchmarks/, or a temp "
+                         "folder with --quick so a smoke run never overwrites the full results)")
+    ap.add_argument("--render-only", action="store_true",
+                    help="re-render RESULTS.md from an existing RESULTS.json in --out-dir (no benchmark runs)")
+    args = ap.parse_args()
+    if args.render_only:
+        d = args.out_dir or HERE
+        saved = json.loads((d / "RESULTS.json").read_text())
+        (d / "RESULTS.md").write_text(render(saved["results"], saved["meta"]))
+        print(f"[run_all] re-rendered {d / 'RESULTS.md'}")
+        return
+    out_dir = args.out_dir or (pathlib.Path(tempfile.mkdtemp(prefix="tmd_bench_quick_")) if args.quick else HERE)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    meta = {"date": dt.datetime.now().astimezone().isoformat(timespec="seconds"), "quick": args.quick,
+            "command": "python benchmarks/run_all.py" + (" --quick" if args.quick else "")
+            + (f" --only {' '.join(args.only)}" if args.only else ""),
+            "machine": machine(), "versions": versions()}
+    t0 = time.perf_counter()
+    results = {name: run_bench(name, args.quick, out_dir) for name in (args.only or BENCHES)}
+    meta["wall_s"] = time.perf_counter() - t0
+    previous = out_dir / "RESULTS.json"
+    if args.only and previous.exists():  # a subset refreshes its sections and keeps the others
+        saved = json.loads(previous.read_text())
+        if saved["meta"].get("quick") == args.quick:
+            merged = {**saved["results"], **results}
+            results = {name: merged[name] for name in BENCHES if name in merged}
+            meta["wall_s"] = sum(r["wall_s"] for r in results.values())
+            meta["command"] = saved["meta"]["command"] + f"; then {meta['command']}"
+    write_json(out_dir / "RESULTS.json", {"meta": meta, "results": results})
+    (out_dir / "RESULTS.md").write_text(render(results, meta))
+    print(f"[run_all] wrote {out_dir / 'RESULTS.md'} and RESULTS.json in {meta['wall_s'] / 60:.1f} min")
+    if any(r["status"] != "ok" for r in results.values()):
+        print("[run_all] some benchmarks did not finish: " + ", ".join(n for n, r in results.items() if r["status"] != "ok"))
+
+
+if __name__ == "__main__":
+    main()
