@@ -164,3 +164,18 @@ def test_cli_exit_code_is_2_for_malformed_input(tmp_path, capsys, path, value):
     assert code in (0, 2)
     if code == 2:
         assert "fuzz.yaml" in err and "Traceback" not in err
+
+
+def test_misspelt_design_reference_is_caught_before_the_run(tmp_path):
+    # A floquet study names a design that only exists once the design section has run; a typo must
+    # fail at validation, not after a minute of optimisation.
+    text = GOOD + textwrap.dedent("""\
+        design:
+          reference_frequency_hz: 0.7
+          tmds: [{name: tmd1, dof: y}]
+          uncertain: [{parameter: ky_drift, range: [0.9, 1.1]}]
+        floquet:
+          - {name: f, design: optimized, point: {amplitude: 0.1, frequency_hz: 1.0}}
+        """)
+    msg = error_of(text, tmp_path)
+    assert "floquet[0].design: expected a known design" in msg and "did you mean 'optimised'?" in msg

@@ -73,11 +73,41 @@ def physics_errors(problem: Problem) -> list[tuple[tuple, str]]:
     return out
 
 
+def design_names(problem: Problem) -> list[str]:
+    """Names later sections may refer to: no_tmd, model_tmds, the design's, time_domain's own."""
+    names = ["no_tmd"]
+    if problem.model.tmds:
+        names.append("model_tmds")
+    if problem.design is not None:
+        names += ["optimised", "seed_tmd", *problem.design.objectives]
+    if problem.time_domain is not None:
+        names += [d.name for d in problem.time_domain.designs]
+    return names
+
+
+def reference_errors(problem: Problem) -> list[tuple[tuple, str]]:
+    """Design names used by floquet and time_domain that nothing defines (caught before running)."""
+    import difflib
+
+    known = design_names(problem)
+    uses = [(("floquet", i, "design"), f.design) for i, f in enumerate(problem.floquet)]
+    if problem.time_domain is not None:
+        uses += [(("time_domain", "runs", i, "designs", j), d)
+                 for i, run in enumerate(problem.time_domain.runs) for j, d in enumerate(run.designs)]
+    out = []
+    for path, name in uses:
+        if name not in known:
+            close = difflib.get_close_matches(name, known, n=1, cutoff=0.6)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            out.append((path, f"expected a known design ({', '.join(known)}); found '{name}'{hint}"))
+    return out
+
+
 def load_problem(path: Path | str) -> tuple[Problem, Located]:
     """Load, validate and cross-check a problem file; raise :class:`ProblemError` on any defect."""
     located = load_located(path)
     problem = validate_located(Problem, located)
-    errors = physics_errors(problem)
+    errors = physics_errors(problem) + reference_errors(problem)
     if errors:
         raise ProblemError("\n".join(f"{located.where(p)}: {_dotted(p)}: {m}" for p, m in errors))
     return problem, located
