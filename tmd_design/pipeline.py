@@ -227,13 +227,13 @@ def _monte_carlo(spec, host, space: ParameterSpace, designs: dict, options: RunO
         cases = {"as specified": {}} if sspace.tmds else {}
         for name, d in designs.items():
             if d.tmds:
-                cases[name] = (ParameterSpace(with_tmds(host, list(d.tmds)), _refs(host, d, problem_ref(sspace, designs)),
+                cases[name] = (ParameterSpace(with_tmds(host, list(d.tmds)), _refs(host, d, _ratio_reference(sspace)),
                                               space.drift_target), {})
     return run_monte_carlo(sspace, spec, options, designs=cases, executor=executor,
                            host_space=bare if (sspace.tmds or cases) else None)
 
 
-def problem_ref(space: ParameterSpace, designs: dict) -> float | None:
+def _ratio_reference(space: ParameterSpace) -> float | None:
     """Reference frequency [rad/s] for TMD ratios of named designs: that of the space's TMDs."""
     return space.tmds[0].omega_ref_rad_per_s if space.tmds else None
 
