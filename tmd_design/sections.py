@@ -63,7 +63,6 @@ class CertificatesSection:
         rows = ["| design | frozen-time certified decay rate [1/s] | 20001-pt grid [1/s] | widest arbitrary-variation interval (LMI) | LMI statuses |",
                 "|---|---|---|---|---|"]
         for name, r in self.entries:
-            s = r.to_summary()
             f = r.frozen
             cert = f"{f.decay_rate_1_per_s:.6g}" if f.certified else f"not certified ({f.reason})"
             grid = "-" if f.grid is None else f"{f.grid.decay_rate_1_per_s:.6g} (r = {f.grid.worst_r:.4f})"
@@ -72,7 +71,6 @@ class CertificatesSection:
                                          f"[{L.widest_interval[0]:.4f}, {L.widest_interval[1]:.4f}], decay {L.widest_decay_rate_1_per_s:.4g} 1/s")
             st = "-" if L is None else ", ".join(f"{k}: {v}" for k, v in L.statuses.items())
             rows.append(f"| {name} | {cert} | {grid} | {lmi} | {st} |")
-            del s
         parts += rows + ["", "A failed LMI is not a proof of instability; a frozen-time certificate says nothing "
                          "about fast time variation (see the Floquet analysis).", ""]
         for name, r in self.entries:
@@ -118,8 +116,7 @@ class BranchesSection:
                 out.append(f"{e.label}: the seed's TMD is {'stable' if oth_seed < 0 else 'unstable'} here "
                            f"({oth_seed:+.4g} 1/s) but {'stable' if sel_seed < 0 else 'unstable'} on the selected "
                            f"branch ({sel_seed:+.4g} 1/s)")
-            cross = ref.design.worst_case_growth_rate
-            if e.design.worst_case_growth_rate >= 0 > cross:
+            if e.design.worst_case_growth_rate >= 0 > ref.design.worst_case_growth_rate:
                 out.append(f"{e.label}: no robustly stable design in the box (worst {e.design.worst_case_growth_rate:+.4g} 1/s)")
         return out
 

@@ -177,9 +177,6 @@ def allowed_keys(root: type[BaseModel], data: Any, path: tuple) -> list[str]:
             direct = _unwrap(field.annotation)
             nxt.extend(direct if isinstance(sub, dict) else _element(field.annotation) or direct)
         cur = cur.get(item) if isinstance(cur, dict) else None
-        if isinstance(cur, list):
-            # Next path item is an index: descend into the element.
-            pass
         classes = nxt
         if not classes:
             return []

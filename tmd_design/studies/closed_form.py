@@ -22,6 +22,7 @@ from __future__ import annotations
 from collections.abc import Callable, Mapping
 
 import numpy as np
+from scipy.optimize import brentq
 
 from ..parameters import ParameterSpace
 
@@ -69,7 +70,6 @@ def critical_friction(m: float, K11: float, K22: float, K12_0: float, K21: float
 
 
 def _boundary_function(space: ParameterSpace, parameter: str, overrides: Mapping[str, float]) -> tuple[Callable, str]:
-    M, D, _ = space.model.evaluate(dict((k, v) for k, v in overrides.items() if k in space.model.parameter_names))
     Pn = space.batch(None, overrides)[0]
     p_idx = {n: i for i, n in enumerate(space.model.parameter_names)}
     damped_nominal = any(Pn[p_idx[d]] != 0 for d in DAMPING)
@@ -110,8 +110,6 @@ def closed_form_boundaries(space: ParameterSpace, parameter: str, lo: float, hi:
     # Polish each root on the exact function (Newton on the polynomial is exact-coefficient).
     polished = []
     for r in real:
-        from scipy.optimize import brentq
-
         h = 1e-6 * max(1.0, abs(r))
         a, b = max(lo, r - h), min(hi, r + h)
         fa, fb = float(f(np.array([a]))[0]), float(f(np.array([b]))[0])
