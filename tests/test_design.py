@@ -301,9 +301,10 @@ def test_designer_reuse_gives_the_same_verified_answer(high):
         design_tmd(high, fast_spec(multistart=2), QUIET, designer=d)
 
 
-def test_skipped_dense_checks_could_not_have_won(high, low):
-    # Every multi-start candidate whose dense check was skipped, checked here on the full dense
-    # grid (LAPACK), is not better than the winner by more than the documented resolution.
+def test_no_multistart_candidate_beats_the_reported_design(high, low):
+    # Every multi-start candidate, checked here on the full dense grid (LAPACK), is no better than
+    # the reported (fully verified) design by more than the documented selection resolution, and
+    # every screening the selection used is a lower bound of that candidate's full check.
     from tmd_design.design.solve import SELECTION_RESOLUTION_PER_S
 
     for host in (high, low):
@@ -311,13 +312,77 @@ def test_skipped_dense_checks_could_not_have_won(high, low):
         r = design_tmd(host, spec, QUIET)
         ev = Evaluator(host, r.space)
         sc = scenario_product(host, r.axes, r.corners)
-        checked = [m["verified_worst_per_s"] for m in r.multistart if m["verified_worst_per_s"] is not None]
-        assert checked  # the winner is always dense-checked
+        screened = [m["screened_worst_per_s"] for m in r.multistart if m["screened_worst_per_s"] is not None]
+        assert screened  # the winner is always screened
         for m in r.multistart:
             x = np.array(m["x"])
             full = max(ev.worst(x, sc)[0], dense_worst(ev, x, r.axes, r.corners, [spec.verification.dense_points])[0])
-            if m["verified_worst_per_s"] is None:
-                assert full >= min(checked) - SELECTION_RESOLUTION_PER_S
-            else:
-                # a start within 1e-6 of the box of a checked one shares its check: 1e-8 1/s
-                assert full == pytest.approx(m["verified_worst_per_s"], abs=1e-8)
+            assert full >= r.worst_case_growth_rate - SELECTION_RESOLUTION_PER_S
+            if m["screened_worst_per_s"] is not None:
+                # same LAPACK values up to rounding (|lambda| ~ 1.6e3 1/s: 1e-9 is ~3000 ulp)
+                assert m["screened_worst_per_s"] <= full + 1e-9
+
+
+# ----------------------------------------------------------------------------------------------
+# Equivalent NLP constructions and the screening check
+
+
+@pytest.mark.parametrize("which", ["high", "low"])
+def test_nlp_variants_reach_the_same_optimum(which, high, low):
+    # Blockwise derivatives (one scenario differentiated, then mapped) against CasADi's own
+    # derivatives of the whole NLP: the same Jacobian and Hessian, so IPOPT takes the same steps
+    # (iterates equal up to rounding, which can shift the last iteration). Shifted factor unknowns (root conditions as bounds) against
+    # the plain ones (root conditions as constraints): a change of variables, so the same optimum.
+    from tmd_design.design.formulation import EpigraphProblem, FormulationOptions
+    from tmd_design.design.solve import setup
+
+    host = {"high": high, "low": low}[which]
+    s = setup(host, fast_spec())
+    x0 = s.space.center()
+    runs = {}
+    for name, opts in {
+        "blockwise_mx_shifted": FormulationOptions(),
+        "casadi_sx_shifted": FormulationOptions(derivatives="casadi", graph="SX"),
+        "blockwise_sx_plain": FormulationOptions(graph="SX", factor_variables="plain"),
+    }.items():
+        p = EpigraphProblem(s.ev, len(s.scenarios) + 2, opts)
+        runs[name] = (p.solve(s.scenarios, "min_max_growth", x0), p.solve(s.scenarios, "min_mass", x0, margin_per_s=1.0))
+    ref_mm, ref_mass = runs["blockwise_mx_shifted"]
+    assert ref_mm.success and ref_mass.success
+    other_mm, other_mass = runs["casadi_sx_shifted"]
+    assert abs(other_mm.iterations - ref_mm.iterations) <= 1 and abs(other_mass.iterations - ref_mass.iterations) <= 1
+    np.testing.assert_allclose(other_mm.w, ref_mm.w, rtol=0, atol=1e-8)
+    np.testing.assert_allclose(other_mass.w, ref_mass.w, rtol=0, atol=1e-8)
+    plain_mm, plain_mass = runs["blockwise_sx_plain"]
+    assert plain_mm.success and plain_mass.success
+    # the min-max optimum sits on the mass bound with a unique tuning/damping; min_mass is unique
+    np.testing.assert_allclose(plain_mm.x, ref_mm.x, rtol=0, atol=1e-6)
+    assert plain_mm.growth_bound_per_s == pytest.approx(ref_mm.growth_bound_per_s, abs=1e-7)
+    np.testing.assert_allclose(plain_mass.x, ref_mass.x, rtol=0, atol=1e-6)
+
+
+def test_screening_is_a_lower_bound_and_finds_a_smooth_maximum(high):
+    # At the optimum the dense growth curve is resolved at 10-point spacing: the screening finds
+    # the exact dense maximum (same point) from about 1/8 of the points; with a coarse stride and
+    # no refinement it can only under-estimate, and says it is incomplete.
+    from tmd_design.design.solve import setup
+    from tmd_design.design.verify import screen_design, verify_design
+
+    s = setup(high, fast_spec())
+    x = np.array([0.15, 0.8141, 0.0153])
+    full = verify_design(s.ev, x, s.scenarios, s.axes, s.corners, s.counts, s.dense)
+    scr = screen_design(s.ev, x, s.scenarios, s.dense, s.counts)
+    assert full.complete and not scr.complete
+    assert scr.n_dense < full.n_dense / 7
+    assert scr.worst_case_growth_rate == pytest.approx(full.worst_case_growth_rate, abs=1e-9)
+    assert scr.worst_case_at == full.worst_case_at
+    blunt = screen_design(s.ev, x, s.scenarios, s.dense, s.counts, stride=500, refine=0)
+    assert blunt.n_dense == 5 * len(s.corners) and blunt.worst_case_growth_rate <= full.worst_case_growth_rate + 1e-9
+
+
+def test_reported_design_always_has_the_full_dense_check(high):
+    # The exchange loop stops only on a full check, whatever the screening said.
+    spec = fast_spec()
+    for objective in ("min_max_growth", "min_mass"):
+        r = design_tmd(high, spec, QUIET, objective=objective)
+        assert r.n_dense == spec.verification.dense_points * 5  # 2001 drift points x 5 tolerance corners

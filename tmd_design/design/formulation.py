@@ -175,6 +175,59 @@ def pair_factors(lam_hat: np.ndarray, real_tol: float = 1e-9) -> tuple[np.ndarra
     return np.array(b)[order], np.array(c)[order]
 
 
+def _sparse(Sym, rows: list, cols: list, values, nrow: int, ncol: int):
+    """Sparse ``Sym`` matrix with ``values[k]`` at (rows[k], cols[k]) (no duplicates)."""
+    sp, position = ca.Sparsity.triplet(nrow, ncol, rows, cols, True)
+    return Sym(sp, values[np.argsort(position).tolist()])
+
+
+def _blockwise_derivatives(Sym, g1: ca.SX, args: tuple, nlp: dict, n_slots: int, nd: int) -> dict:
+    """IPOPT's ``jac_g``, ``hess_lag`` and ``grad_f`` for the block-arrow NLP, from one scenario.
+
+    Slot j's constraints depend on the shared design block d = (u, z) (first ``nd`` unknowns) and on
+    its own ``nfs`` factor unknowns only, so the NLP Jacobian is [dg_j/dd, blockdiag(dg_j/dF_j)] and
+    the Lagrangian Hessian is sum_j H_dd^j bordered by H_dF^j and blockdiag(H_FF^j) (the objective
+    is linear). Differentiating one scenario and mapping the result avoids differentiating the
+    expanded NLP, which dominated the build time.
+    """
+    u, z, fac, data = args
+    nfs = fac.numel()
+    ws = ca.vertcat(u, z, fac)
+    lam = ca.SX.sym("lam", g1.numel())
+    Js = ca.jacobian(g1, ws)
+    Hs = ca.hessian(ca.dot(lam, g1), ws)[0]
+    Hdd, Hdf, Hff = ca.triu(Hs[:nd, :nd]), Hs[:nd, nd:], ca.triu(Hs[nd:, nd:])
+    W, Pp = nlp["x"], nlp["p"]
+    n_w, n_g, ng1 = W.numel(), nlp["g"].numel(), g1.numel()
+    U, Z = W[: nd - 1], W[nd - 1]
+    F = ca.reshape(W[nd:], nfs, n_slots)
+    P = ca.reshape(Pp[Pp.numel() - data.numel() * n_slots :], data.numel(), n_slots)
+    Lg = Sym.sym("lam_g", n_g)
+
+    Jall = ca.Function("jac1", [u, z, fac, data], [Js]).map(n_slots)(U, Z, F, P)
+    r, c = Js.sparsity().get_triplet()
+    rows = [ng1 * j + a for j in range(n_slots) for a in r]
+    cols = [b if b < nd else nd + nfs * j + (b - nd) for j in range(n_slots) for b in c]  # slot-local -> global
+    J = _sparse(Sym, rows, cols, Jall.nz[:], n_g, n_w)
+    hmap = ca.Function("hess1", [u, z, fac, data, lam], [Hdd, Hdf, Hff]).map("hess_map", "serial", n_slots, [0, 1], [0])
+    Hdd_sum, Hdf_all, Hff_all = hmap(U, Z, F, P, ca.reshape(Lg, ng1, n_slots))
+    rows, cols = list(Hdd.sparsity().get_triplet()[0]), list(Hdd.sparsity().get_triplet()[1])
+    r, c = Hdf.sparsity().get_triplet()
+    rows += [a for j in range(n_slots) for a in r]
+    cols += [nd + nfs * j + b for j in range(n_slots) for b in c]
+    r, c = Hff.sparsity().get_triplet()
+    rows += [nd + nfs * j + a for j in range(n_slots) for a in r]
+    cols += [nd + nfs * j + b for j in range(n_slots) for b in c]
+    H = _sparse(Sym, rows, cols, ca.vertcat(Hdd_sum.nz[:], Hdf_all.nz[:], Hff_all.nz[:]), n_w, n_w)
+    lam_f = Sym.sym("lam_f")
+    f, g = nlp["f"], nlp["g"]
+    return {
+        "jac_g": ca.Function("nlp_jac_g", [W, Pp], [g, J], ["x", "p"], ["g", "jac_g_x"]),
+        "hess_lag": ca.Function("nlp_hess_l", [W, Pp, lam_f, Lg], [H], ["x", "p", "lam_f", "lam_g"], ["hess_gamma_x_x"]),
+        "grad_f": ca.Function("nlp_grad_f", [W, Pp], [f, ca.gradient(f, W)], ["x", "p"], ["f", "grad_f_x"]),
+    }
+
+
 @dataclass(frozen=True)
 class FormulationOptions:
     """Numerical settings of the NLP (none changes the problem being solved, except the tie-break).
@@ -192,7 +245,16 @@ class FormulationOptions:
     tol: float = 1e-9
     acceptable_tol: float = 1e-6
     feasibility_tol: float = 1e-7
-    graph: str = "SX"
+    # "blockwise": the NLP's Jacobian and Lagrangian Hessian assembled from one scenario's exact
+    # SX derivatives (the NLP is block-arrow structured); "casadi": CasADi differentiates the whole
+    # NLP. graph "MX" calls the mapped SX functions, "SX" expands them. Measured (105 scenarios):
+    # the same iterates to 1e-11 (tested), blockwise MX builds in 0.014 s, casadi SX in 0.15 s,
+    # and both solve equally fast (casadi MX solves 1.7x slower).
+    derivatives: str = "blockwise"
+    graph: str = "MX"
+    # "shifted": the factors of p_s(l + t) as unknowns, root conditions as bounds (see
+    # EpigraphProblem); "plain": the factors of p_s(l) with the root conditions as constraints.
+    factor_variables: str = "shifted"
     mu_strategy: str = "adaptive"
     mu_oracle: str = "quality-function"
     # IPOPT's defaults. Measured: 1e-3 / 1e-5 (the LAPACK start is near the boundary) cut the
@@ -263,27 +325,42 @@ class EpigraphProblem:
         det_mh = data[pos]
         tol_f = data[pos + 1 : pos + 1 + 3 * space.n_tmd]
         a = scenario_char_poly(space, ev._host_dof, minors, xs * tol_f, det_mh)
-        beta = [fac[k] for k in range(nf)]
-        c = [fac[nf + k] for k in range(nf)]
-        prod = _product_coefficients([2.0 * self.s_t * bk for bk in beta], c)
         s2 = self.s_t**2
-        g1 = ca.vertcat(
-            ca.vertcat(*prod[: 2 * nf]) - a,
-            ca.vertcat(*[bk + z for bk in beta]),
-            ca.vertcat(*[ck + s2 * (z**2 + 2.0 * bk * z) for bk, ck in zip(beta, c)]),
-        )
+        self.shifted = options.factor_variables == "shifted"
+        if self.shifted:
+            # Unknowns B_k = (b_k + 2 t) / (2 s_t) and C_k = t^2 + b_k t + c_k, the coefficients of
+            # factor k of p_s(mu + t): its roots have real part <= t iff B_k >= 0 and C_k >= 0, so
+            # the two root conditions become bounds and only the coefficient match stays a constraint.
+            B = [fac[k] for k in range(nf)]
+            C = [fac[nf + k] for k in range(nf)]
+            beta = [Bk - z for Bk in B]
+            c = [Ck - 2.0 * s2 * Bk * z + s2 * z**2 for Bk, Ck in zip(B, C)]
+        else:
+            beta = [fac[k] for k in range(nf)]
+            c = [fac[nf + k] for k in range(nf)]
+        prod = _product_coefficients([2.0 * self.s_t * bk for bk in beta], c)
+        match = ca.vertcat(*prod[: 2 * nf]) - a
+        if self.shifted:
+            g1 = match
+        else:
+            g1 = ca.vertcat(
+                match,
+                ca.vertcat(*[bk + z for bk in beta]),
+                ca.vertcat(*[ck + s2 * (z**2 + 2.0 * bk * z) for bk, ck in zip(beta, c)]),
+            )
         G = ca.Function("scenario", [u, z, fac, data], [g1])
 
-        # The whole NLP: either the SX expansion of the mapped scenario function, or an MX graph
-        # calling the (SX, exactly differentiated) map, which builds several times faster.
-        Sym = ca.SX if options.graph == "SX" else ca.MX
-        U = Sym.sym("u", free.size)
-        Z = Sym.sym("z")
-        F = Sym.sym("F", 2 * nf, self.n_slots)
-        P = Sym.sym("P", n_data, self.n_slots)
-        wts = Sym.sym("weights", 2)
-        gg = G.map(self.n_slots)(U, Z, F, P)
-        g = ca.vec(gg)
+        # The whole NLP: unknowns w = [u, z, vec(F)], parameters [weights, vec(P)]; in SX (the
+        # mapped scenario function expanded) or MX (a graph calling the mapped SX function).
+        Sym = ca.MX if options.graph == "MX" else ca.SX
+        nu, nd, nfs = free.size, free.size + 1, 2 * nf
+        W = Sym.sym("w", nd + nfs * self.n_slots)
+        U, Z = W[:nu], W[nu]
+        F = ca.reshape(W[nd:], nfs, self.n_slots)
+        Pp = Sym.sym("p", 2 + n_data * self.n_slots)
+        wts = Pp[:2]
+        P = ca.reshape(Pp[2:], n_data, self.n_slots)
+        g = ca.vec(G.map(self.n_slots)(U, Z, F, P))
         lo_dm, span = ca.DM(lo[free]), ca.DM(hi[free] - lo[free])
         x_free = lo_dm + span * U
         xu = [Sym(float(lo[i])) for i in range(lo.size)]
@@ -296,6 +373,10 @@ class EpigraphProblem:
         f_minmax = Z + reg * (ca.sum1(ca.vertcat(*tie)) if tie else 0)
         f_mass = ca.sum1(xu[mass]) / float(np.sum(hi[mass])) + reg * Z
         f = wts[0] * f_minmax + wts[1] * f_mass
+        nlp = {"x": W, "f": f, "g": g, "p": Pp}
+        derivative_opts = {}
+        if options.derivatives == "blockwise":
+            derivative_opts = _blockwise_derivatives(Sym, g1, (u, z, fac, data), nlp, self.n_slots, nd)
         opts = {
             "print_time": False,
             "ipopt": {
@@ -311,8 +392,7 @@ class EpigraphProblem:
                 "bound_frac": options.bound_frac,
             },
         }
-        nlp = {"x": ca.vertcat(U, Z, ca.vec(F)), "f": f, "g": g, "p": ca.vertcat(wts, ca.vec(P))}
-        self.solver = ca.nlpsol("tmd_minmax", "ipopt", nlp, opts)
+        self.solver = ca.nlpsol("tmd_minmax", "ipopt", nlp, {**opts, **derivative_opts})
         n_g1 = g1.numel()
         n_eq1 = 2 * nf
         eq = np.zeros(n_g1, dtype=bool)
@@ -321,6 +401,7 @@ class EpigraphProblem:
         self.lbg = np.zeros(g.numel())
         self.ubg = np.where(eq, 0.0, np.inf)
         self.n_w = free.size + 1 + 2 * nf * self.n_slots
+        self.factor_lower = 0.0 if self.shifted else -np.inf
 
     # ----------------------------------------------------------------------------------------
     def padded(self, scen: ScenarioSet) -> ScenarioSet:
@@ -366,6 +447,22 @@ class EpigraphProblem:
                 F[:, s] = np.concatenate([b / (2.0 * self.s_t), c])
         return F, float(lam.real.max()) * self.space.omega_ref_rad_per_s
 
+    def _shift(self, F: np.ndarray, z: float) -> np.ndarray:
+        """(beta, c) factor unknowns -> the NLP's (B, C) at epigraph value z (identity if plain)."""
+        if not self.shifted:
+            return F
+        nf, s2 = self.n_fac, self.s_t**2
+        beta, c = F[:nf], F[nf:]
+        return np.vstack([beta + z, c + s2 * (z**2 + 2.0 * beta * z)])
+
+    def _unshift(self, F: np.ndarray, z: float) -> np.ndarray:
+        """Inverse of :meth:`_shift`."""
+        if not self.shifted:
+            return F
+        nf, s2 = self.n_fac, self.s_t**2
+        B, C = F[:nf], F[nf:]
+        return np.vstack([B - z, C - 2.0 * s2 * B * z + s2 * z**2])
+
     def solve(
         self,
         scen: ScenarioSet,
@@ -381,16 +478,16 @@ class EpigraphProblem:
         sig = self.options.sigma_scale_per_s
         x0 = self.space.clip(x0)
         full = self.padded(scen)
-        F, worst = self.factor_guess(x0, full)
+        F, worst = self.factor_guess(x0, full)  # (beta, c) from LAPACK
         z0 = worst / sig + 1e-3
         z_hi = -margin_per_s / sig if objective == "min_mass" else np.inf
         if warm is not None:
-            F_prev = warm.w[self.free.size + 1 :].reshape(self.n_slots, 2 * self.n_fac).T
+            F_prev = self._unshift(warm.w[self.free.size + 1 :].reshape(self.n_slots, 2 * self.n_fac).T, warm.z)
             F[:, : warm.n_scenarios] = F_prev[:, : warm.n_scenarios]
             z0 = max(z0, warm.z)
         z0 = min(z0, z_hi)
-        w0 = np.concatenate([self.to_unit(x0), [z0], F.T.ravel()])
-        lbx = np.concatenate([np.zeros(self.free.size), [-np.inf], np.full(w0.size - self.free.size - 1, -np.inf)])
+        w0 = np.concatenate([self.to_unit(x0), [z0], self._shift(F, z0).T.ravel()])
+        lbx = np.concatenate([np.zeros(self.free.size), [-np.inf], np.full(w0.size - self.free.size - 1, self.factor_lower)])
         ubx = np.concatenate([np.ones(self.free.size), [z_hi], np.full(w0.size - self.free.size - 1, np.inf)])
         weights = [1.0, 0.0] if objective == "min_max_growth" else [0.0, 1.0]
         p = np.concatenate([weights, self.data(full).T.ravel()])

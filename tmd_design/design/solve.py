@@ -1,16 +1,17 @@
 """``design_tmd``: multi-start IPOPT on the epigraph NLP, exchange loop, LAPACK verification.
 
 Flow per objective: build the scenarios (drift samples x tolerance corners), solve from a few
-starts spread over the box and ranked by a LAPACK screening, keep the best by the verified
-(sampled and dense LAPACK) worst case, then alternate "add the worst dense point, re-solve warm"
-until the dense worst case agrees with the sampled one (``exchange_tolerance_per_s`` or relative)
-or the round cap. Every round, and so the final answer, is checked on the full dense grid.
+starts spread over the box and ranked by a LAPACK screening of the box, keep the best by a
+screening check (LAPACK on the scenarios and on a strided part of the dense grid refined around
+its worst points: a lower bound of the dense worst case, see ``screen_design``), then alternate
+"add the worst dense point, re-solve warm" until the dense worst case agrees with the sampled one
+(``exchange_tolerance_per_s`` or relative) or the round cap. The loop stops only on a full check
+(every dense point), so the final answer always has one; a screening can only prove a gap.
 
-Dense checks are skipped only where they cannot change the outcome: a start whose sampled worst
-case, or its exact growth at the winner's worst dense points (both lower bounds of its verified
-worst case), does not beat the winner's verified worst case by more than
-``SELECTION_RESOLUTION_PER_S`` cannot win; a start that converged to an already checked design
-reuses that check.
+Screenings are skipped where they cannot change the selection: a start whose sampled worst case,
+or its exact growth at the winner's worst screened points (both lower bounds), does not beat the
+winner's screened worst case by more than ``SELECTION_RESOLUTION_PER_S`` cannot win; a start that
+converged to an already checked design reuses that check.
 
 ``min_mass`` first needs the min-max optimum: if even that violates sigma <= -margin, no design
 in the box meets the constraint; the min-max design is reported as the best found with
@@ -33,7 +34,7 @@ from .formulation import EpigraphProblem, FormulationOptions, NLPSolution
 from .result import BaselineResult, DesignResult
 from .scenarios import ScenarioSet, UncertainAxis, point_scenarios, scenario_product, tolerance_corners
 from .space import DesignSpace, TMDBounds
-from .verify import Evaluator, Verification, dense_counts, sensitivity, verify_design
+from .verify import Evaluator, Verification, dense_counts, screen_design, sensitivity, verify_design
 
 FEASIBILITY_SLACK_PER_S = 1e-9
 # Multi-start selection: a start replaces the winner only if its verified worst case is lower by
@@ -59,7 +60,12 @@ class Setup:
     dense_nominal: ScenarioSet
 
     def verify(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
+        """The full check: LAPACK on the scenarios and on every dense point."""
         return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense, scenario_growth)
+
+    def screen(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
+        """The screening check (a lower bound of :meth:`verify`'s worst case, ``complete=False``)."""
+        return screen_design(self.ev, x, scen, self.dense, self.counts, scenario_growth=scenario_growth)
 
 
 def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
@@ -155,11 +161,10 @@ class _Clock:
 
 
 class _Candidate:
-    """One multi-start result; its dense verification is computed on first use only.
+    """One multi-start result; its screening check is computed on first use only.
 
     The sampled worst case (LAPACK on the optimisation scenarios) is a lower bound of the
-    verified worst case (the max of it and the dense grid's), which lets the selection skip dense
-    checks that cannot change the winner.
+    screened worst case, which lets the selection skip checks that cannot change the winner.
     """
 
     def __init__(self, s: "Setup", sol: NLPSolution, clock: _Clock) -> None:
@@ -178,21 +183,21 @@ class _Candidate:
     def v(self) -> Verification:
         if self._v is None:
             t0 = time.perf_counter()
-            self._v = self.s.verify(self.sol.x, self.s.scenarios, self.scenario_growth)
+            self._v = self.s.screen(self.sol.x, self.s.scenarios, self.scenario_growth)
             self.clock.verification += time.perf_counter() - t0
         return self._v
 
     def share(self, other: "_Candidate") -> None:
-        """Reuse ``other``'s verification (same design to 1e-6 of the box)."""
+        """Reuse ``other``'s check (same design to 1e-6 of the box)."""
         if other._v is not None:
             self._v = other._v
 
 
 def _beats_worst(a: _Candidate, b: _Candidate) -> bool:
-    """Verified worst case of ``a`` below ``b``'s by more than ``SELECTION_RESOLUTION_PER_S``.
+    """Screened worst case of ``a`` below ``b``'s by more than ``SELECTION_RESOLUTION_PER_S``.
 
-    Lower bounds of a's verified worst case decide first without a dense check: its sampled worst
-    and its growth at b's ``PROBE_POINTS`` worst dense points (an exact LAPACK value at each).
+    Lower bounds of a's screened worst case decide first without a screening: its sampled worst
+    and its growth at b's ``PROBE_POINTS`` worst screened points (an exact LAPACK value at each).
     Starts converging to (nearly) the same optimum are settled this way.
     """
     bar = b.v.worst_case_growth_rate - SELECTION_RESOLUTION_PER_S
@@ -246,16 +251,24 @@ def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOption
         if _better(objective, c, best, s.space, limit):
             best = c
         status(f"  start {k + 1}/{len(x_starts)}: {sol.status}, sampled worst {c.scenario_worst:.4f} 1/s", options)
-    v = best.v  # the winner is always dense-checked (the exchange loop needs its dense worst point)
+    v = best.v  # the winner is always screened (the exchange loop needs its worst dense point)
     log = [{"start": [float(a) for a in x0], "status": c.sol.status, "iterations": c.sol.iterations,
             "x": [float(a) for a in c.sol.x], "sampled_worst_per_s": c.scenario_worst,
-            # None: dense check skipped, since the sampled worst (a lower bound) could not beat the winner
-            "verified_worst_per_s": c.v.worst_case_growth_rate if c.checked else None}
+            # None: screening skipped, since lower bounds of its worst case could not beat the winner
+            "screened_worst_per_s": c.v.worst_case_growth_rate if c.checked else None}
            for x0, c in zip(x_starts, cands)]
     sol = best.sol
     scen, rounds = s.scenarios, 0
-    while not _converged(v, spec) and rounds < spec.verification.max_exchange_rounds:
-        if witness and v.worst_case_growth_rate <= limit:
+    while True:
+        # Stopping needs an upper bound of the dense worst case: a screening only proves a gap.
+        stop = (_converged(v, spec) or rounds >= spec.verification.max_exchange_rounds
+                or (witness and v.worst_case_growth_rate <= limit))
+        if stop and not v.complete:
+            t0 = time.perf_counter()
+            v = s.verify(sol.x, scen)
+            clock.verification += time.perf_counter() - t0
+            continue
+        if stop:
             break
         i = v.dense_index
         add = point_scenarios(s.host, v.dense.axis_names, v.dense.uncertain[i], v.dense.tolerance_factors[i])
@@ -264,7 +277,7 @@ def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOption
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
         clock.ipopt += sol.time_s
         t0 = time.perf_counter()
-        v = s.verify(sol.x, scen)  # the full dense grid, every round: the last one is the final check
+        v = s.verify(sol.x, scen)  # the full dense grid: after an exchange the loop usually stops
         clock.verification += time.perf_counter() - t0
         status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap {v.gap:.2e} 1/s", options)
     return sol, v, scen, rounds, log

@@ -120,6 +120,7 @@ class Verification:
     dense_index: int
     dense: ScenarioSet = field(repr=False)
     dense_growth: np.ndarray = field(repr=False)
+    complete: bool = True  # False: a screening check on part of the dense grid (a lower bound)
 
     @property
     def gap(self) -> float:
@@ -145,7 +146,50 @@ def verify_design(
     g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
     if dense is None:
         dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
-    g_d = ev.growth(x, dense)[0]
+    return _verification(scen, g_s, dense, ev.growth(x, dense)[0], complete=True)
+
+
+def screen_design(
+    ev: Evaluator,
+    x: np.ndarray,
+    scen: ScenarioSet,
+    dense: ScenarioSet,
+    counts: Sequence[int],
+    stride: int = 10,
+    refine: int = 8,
+    scenario_growth: np.ndarray | None = None,
+) -> Verification:
+    """A screening check: every ``stride``-th dense point per axis (ends included), then every
+    dense point within ``stride`` of the ``refine`` worst of those (same tolerance corner).
+
+    Each value is an exact LAPACK growth rate at a point of the dense grid, so the result's worst
+    case is a lower bound of :func:`verify_design`'s and its worst point a dense point; it is
+    marked ``complete=False``. Where the growth curve is resolved at ``stride`` spacing it finds
+    the dense maximum, at about an eighth of the cost (1-D, 2001 points, stride 10).
+    """
+    g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
+    counts = tuple(int(c) for c in counts)
+    n_points = int(np.prod(counts))
+    n_corners = len(dense) // n_points
+    shape = counts + (n_corners,)
+    if len(dense) != n_points * n_corners:
+        raise ValueError(f"dense grid of {len(dense)} scenarios does not match counts {counts}")
+    picks = [np.unique(np.r_[np.arange(0, c, stride), c - 1]) for c in counts]
+    index = np.arange(len(dense)).reshape(shape)
+    coarse = index[np.ix_(*picks, np.arange(n_corners))].ravel()
+    g_coarse = ev.growth(x, dense.subset(coarse))[0]
+    near: list[np.ndarray] = []
+    for t in coarse[np.argsort(g_coarse)[coarse.size - min(refine, coarse.size):]]:
+        at = np.unravel_index(t, shape)
+        box = [np.arange(max(0, i - stride + 1), min(c, i + stride)) for i, c in zip(at[:-1], counts)]
+        near.append(index[np.ix_(*box, [at[-1]])].ravel())
+    extra = np.setdiff1d(np.concatenate(near), coarse) if near else np.zeros(0, dtype=int)
+    g_extra = ev.growth(x, dense.subset(extra))[0] if extra.size else np.zeros(0)
+    idx = np.concatenate([coarse, extra])
+    return _verification(scen, g_s, dense.subset(idx), np.concatenate([g_coarse, g_extra]), complete=False)
+
+
+def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: np.ndarray, complete: bool) -> Verification:
     i_d, i_s = int(np.argmax(g_d)), int(np.argmax(g_s))
     if g_d[i_d] >= g_s[i_s]:
         at, fac, worst = dense.where(i_d), dense.tolerance_factors[i_d], float(g_d[i_d])
@@ -161,6 +205,7 @@ def verify_design(
         dense_index=i_d,
         dense=dense,
         dense_growth=g_d,
+        complete=complete,
     )
 
 
