@@ -18,6 +18,13 @@ interleaved per repeat (so machine load hits all alike), medians over ``--repeat
 * brute-force grids at 11, 21, 31 points per variable (quality reference, timed once).
 
 Every winner is verified on the same dense grid; writes ``benchmarks/results_design.json``.
+
+``shipped`` (the done-when measurement of issue 4): the design section of
+``problems/brake_moan_260hz.yaml`` exactly as the report runs it, on its calibrated host (the
+high-k_y-edge host, equal to the calibration to 1e-9, see tests/test_design.py): one cold
+``design_tmd_all`` (NLP build, both objectives, every check) against the report's two
+differential_evolution baselines (min_max_growth and min_mass, the file's DE settings, each with
+its dense verification), interleaved per repeat.
 """
 
 from __future__ import annotations
@@ -30,8 +37,9 @@ import time
 
 import numpy as np
 
+from tmd_design import api
 from tmd_design.design import baselines as bl
-from tmd_design.design import Designer, design_tmd
+from tmd_design.design import Designer, design_tmd, design_tmd_all
 from tmd_design.design.solve import setup
 from tmd_design.design.verify import verify_design
 from tmd_design.models import friction_oscillator
@@ -41,6 +49,48 @@ from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
 
 HOSTS = {"high_ky_edge": dict(HIGH_EDGE), "low_ky_edge": dict(LOW_EDGE)}
 QUIET = RunOptions(quiet=True)
+SHIPPED = pathlib.Path(__file__).resolve().parents[1] / "problems" / "brake_moan_260hz.yaml"
+
+
+def shipped_problem(repeats: int) -> dict:
+    """Cold designer run of the shipped design section vs the report's two DE baselines."""
+    spec = api.load(SHIPPED).problem.design
+    spec = spec.model_copy(update={"baselines": spec.baselines.model_copy(update={"enabled": False})})
+    host = friction_oscillator(dict(HIGH_EDGE))
+    b = spec.baselines
+    cold, call, de_time, rs, des = [], [], [], None, {}
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        rs = design_tmd_all(host, spec, QUIET)
+        call.append(time.perf_counter() - t0)
+        cold.append(rs[0].setup_time_s + sum(r.total_time_s for r in rs))
+        s = setup(host, spec)
+        t_de = 0.0
+        for obj in spec.objectives:
+            margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if obj == "min_mass" else 0.0)
+            des[obj] = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, obj, margin, b.de_seed, b.de_popsize,
+                             b.de_maxiter, b.de_tol, b.de_atol_per_s)
+            t_de += des[obj].time_s
+        de_time.append(t_de)
+    med = statistics.median
+    out = {
+        "problem": str(SHIPPED.relative_to(SHIPPED.parents[1])), "objectives": list(spec.objectives),
+        "designer_cold_time_s_median": med(cold), "designer_cold_time_s_all": cold,
+        "designer_call_time_s_median": med(call), "designer_call_time_s_all": call,
+        "de_total_time_s_median": med(de_time), "de_total_time_s_all": de_time,
+        "ratio_cold_designer_over_de": med(cold) / med(de_time),
+        "ratio_call_designer_over_de": med(call) / med(de_time),
+        "designs": {r.objective: {**design_entry(r), "total_time_s": r.total_time_s} for r in rs},
+        "de": {o: {"worst_case_growth_rate": d.worst_case_growth_rate, "time_s": d.time_s,
+                   "mass_ratio": d.variables[0]["mass_ratio"]} for o, d in des.items()},
+    }
+    mm = out["designs"].get("min_max_growth")
+    if mm:
+        out["min_max_growth_minus_de_per_s"] = mm["worst_case_growth_rate"] - des["min_max_growth"].worst_case_growth_rate
+    print(f"shipped {out['problem']}: designer cold {med(cold):.3f} s (call incl. sensitivity reports {med(call):.3f} s) "
+          f"vs DE {med(de_time):.3f} s: ratio {out['ratio_cold_designer_over_de']:.3f} "
+          f"(call {out['ratio_call_designer_over_de']:.3f})", flush=True)
+    return out
 
 
 def design_entry(r) -> dict:
@@ -59,6 +109,7 @@ def main() -> None:
     resolutions = (11, 21) if args.quick else (11, 21, 31)
     med = statistics.median
     out: dict = {"timed": __doc__, "repeats": args.repeats, "settings": {}, "hosts": {}}
+    out["shipped"] = shipped_problem(args.repeats)
     for host_name, nominal in HOSTS.items():
         host = friction_oscillator(nominal)
         out["hosts"][host_name] = {}

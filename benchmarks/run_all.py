@@ -133,20 +133,41 @@ def sec_design_baselines(d: dict) -> tuple[str, list[str]]:
 
 
 def sec_design(d: dict) -> tuple[str, list[str]]:
-    body = []
+    body, head = [], []
     for host, objs in d["hosts"].items():
         for obj, e in objs.items():
-            o, de = e["optimiser"], e["differential_evolution"]
+            o, de, r = e["optimiser"], e["differential_evolution"], e.get("ratios", {})
             t_opt = o.get("warm_time_s_median", o.get("time_s_median"))
-            t_cold = o.get("cold_call_time_s_median", t_opt)
+            t_cold = o.get("cold_time_s_median", t_opt)
             grids = ", ".join(f"{k}^3: {g['time_s']:.2f} s / {g['worst_case_growth_rate']:.3f}" for k, g in e["grid"].items())
-            body.append([host, obj, f(t_opt), f(t_cold), f(o["worst_case_growth_rate"], ".4f"), f(o["total_mass_ratio"], ".4f"),
-                         f(de["time_s_median"]), f(de["worst_case_growth_rate"], ".4f"), grids])
+            body.append([host, obj, f(t_opt), f(t_cold), f(r.get("warm_optimiser_time_over_de_time"), ".3f"),
+                         f(r.get("cold_optimiser_time_over_de_time"), ".3f"), f(o["worst_case_growth_rate"], ".4f"),
+                         f(o["total_mass_ratio"], ".4f"), f(de["time_s_median"]), f(de["worst_case_growth_rate"], ".4f"), grids])
     txt = ("From `bench_design.py` (margin 0, both calibrated hosts; owned by the designer's maintainers). "
-           "warm = prepared designer reused, cold = a fresh `design_tmd` call; DE = differential_evolution.\n\n"
-           + table(["host", "objective", "designer warm [s]", "designer cold [s]", "worst [1/s]", "mass", "DE [s]",
-                    "DE worst [1/s]", "grid time / worst"], body))
-    return txt, []
+           "warm = prepared designer reused, cold = a fresh call incl. the NLP build (both: optimiser and every "
+           "LAPACK check, not the sensitivity report); DE = differential_evolution incl. its dense verification.\n\n"
+           + table(["host", "objective", "designer warm [s]", "designer cold [s]", "warm / DE", "cold / DE", "worst [1/s]",
+                    "mass", "DE [s]", "DE worst [1/s]", "grid time / worst"], body))
+    sh = d.get("shipped")
+    if sh:
+        mm = sh["designs"].get("min_max_growth", {})
+        txt += (f"\n\n**Shipped problem** `{sh['problem']}` (both objectives as the report runs them, cold): designer "
+                f"{t_spread_list(sh['designer_cold_time_s_all'])} s (with the sensitivity reports "
+                f"{sh['designer_call_time_s_median']:.3f} s) vs the report's two DE baselines "
+                f"{t_spread_list(sh['de_total_time_s_all'])} s: ratio {sh['ratio_cold_designer_over_de']:.3f} "
+                f"({sh['ratio_call_designer_over_de']:.3f} with the reports). min_max_growth: designer "
+                f"{mm.get('worst_case_growth_rate', float('nan')):.4f} vs DE "
+                f"{sh['de']['min_max_growth']['worst_case_growth_rate']:.4f} 1/s.")
+        head.append(f"shipped problem design (both objectives, cold, with every check): "
+                    f"{sh['ratio_cold_designer_over_de']:.3f} of differential_evolution's time "
+                    f"({sh['designer_cold_time_s_median']:.3f} s vs {sh['de_total_time_s_median']:.2f} s)")
+    return txt, head
+
+
+def t_spread_list(xs: list[float]) -> str:
+    import statistics
+
+    return f"{statistics.median(xs):.3f} [{min(xs):.3f}, {max(xs):.3f}]"
 
 
 def sec_sweep(d: dict) -> tuple[str, list[str]]:

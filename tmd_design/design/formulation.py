@@ -10,10 +10,22 @@ prod_k (l^2 + b_k l + c_k) whose b, c are lifted unknowns. Every root of a facto
 <= t iff the factor shifted by t is (closed) Hurwitz: b_k + 2 t >= 0 and t^2 + b_k t + c_k >= 0.
 Both sides are polynomials of the unknowns, so IPOPT gets exact first and second derivatives.
 
+Unknowns (default ``factor_variables="shifted"``): the two Hurwitz quantities themselves,
+B_k = (b_k + 2 t) / (2 s_t) and C_k = t^2 + b_k t + c_k, the coefficients of factor k of the shifted
+polynomial p_s(mu + t). The root conditions are then the bounds B_k >= 0, C_k >= 0, and only the
+coefficient match remains a constraint: the same feasible set and optimum (a change of
+variables, tested against the plain form), with half the constraint rows, so IPOPT's iterations
+cost about a third less (measured, 105 scenarios).
+
 Scaling (why the numbers are O(1)): t = s_t z with s_t = sigma_scale / w, z the epigraph variable
 in units of ``sigma_scale`` [1/s]; b_k = 2 s_t beta_k, so -sigma_scale beta_k is the mean growth
-rate of factor k's roots, and the first constraint reads beta_k + z >= 0. Design variables are
+rate of factor k's roots, and the first condition reads beta_k + z >= 0. Design variables are
 mapped to the unit box.
+
+Derivatives: every scenario's constraints couple the shared design unknowns only with their own
+factor unknowns (a block-arrow NLP), so the Jacobian and Lagrangian Hessian are assembled from one
+scenario's exact SX derivatives mapped over the slots (``derivatives="blockwise"``): the same
+matrices CasADi would build by differentiating the whole NLP, ten times faster to build.
 """
 
 from __future__ import annotations
@@ -292,7 +304,7 @@ class EpigraphProblem:
     are NLP parameters, so multi-start, the exchange loop (which adds scenarios into spare slots;
     unused slots repeat scenario 0, a harmless duplicate) and both objectives reuse one solver.
     The per-scenario constraints are one small SX function (exact derivatives, built once), mapped
-    over the slots. Not frozen: it owns the compiled ``casadi`` solver.
+    over the slots in an MX graph. Not frozen: it owns the compiled ``casadi`` solver.
     """
 
     def __init__(self, ev: Evaluator, n_slots: int, options: FormulationOptions = FormulationOptions()) -> None:

@@ -34,13 +34,14 @@ from .formulation import EpigraphProblem, FormulationOptions, NLPSolution
 from .result import BaselineResult, DesignResult
 from .scenarios import ScenarioSet, UncertainAxis, point_scenarios, scenario_product, tolerance_corners
 from .space import DesignSpace, TMDBounds
-from .verify import Evaluator, Verification, dense_counts, screen_design, sensitivity, verify_design
+from .verify import Evaluator, Verification, check_points, dense_counts, screen_design, sensitivity, verify_design
 
 FEASIBILITY_SLACK_PER_S = 1e-9
 # Multi-start selection: a start replaces the winner only if its verified worst case is lower by
 # more than this [1/s] (far below the 1e-3 1/s exchange tolerance); ties keep the earlier start.
 SELECTION_RESOLUTION_PER_S = 1e-6
 PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before a dense check
+PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange re-solve
 
 
 @dataclass(frozen=True)
@@ -187,6 +188,14 @@ class _Candidate:
             self.clock.verification += time.perf_counter() - t0
         return self._v
 
+    def full_check(self) -> Verification:
+        """Replace the screening by the full dense check (computed once)."""
+        if self._v is None or not self._v.complete:
+            t0 = time.perf_counter()
+            self._v = self.s.verify(self.sol.x, self.s.scenarios, self.scenario_growth)
+            self.clock.verification += time.perf_counter() - t0
+        return self._v
+
     def share(self, other: "_Candidate") -> None:
         """Reuse ``other``'s check (same design to 1e-6 of the box)."""
         if other._v is not None:
@@ -230,8 +239,9 @@ def _better(objective: str, a: _Candidate, b: _Candidate | None, space: DesignSp
 def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions, clock: _Clock,
               witness: bool = False):
     """Multi-start, then the exchange loop on the winner. Returns (solution, verification, scen,
-    rounds, multistart log); IPOPT and LAPACK times go into ``clock``. ``witness``: the loop may
-    stop as soon as the verified worst case meets -margin (min_mass only needs a feasible start)."""
+    rounds, multistart log); IPOPT and LAPACK times go into ``clock``. ``witness``: the multi-start
+    and the loop stop as soon as a fully verified worst case meets -margin (min_mass only needs a
+    feasible start; infeasibility is still decided by a complete min-max run)."""
     spec = s.spec
     margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
     limit = -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
@@ -251,6 +261,10 @@ def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOption
         if _better(objective, c, best, s.space, limit):
             best = c
         status(f"  start {k + 1}/{len(x_starts)}: {sol.status}, sampled worst {c.scenario_worst:.4f} 1/s", options)
+        if witness and c.scenario_worst <= limit and _solver_ok(sol) and c.full_check().worst_case_growth_rate <= limit:
+            best = c  # a verified feasible design is all a witness needs: the other starts cannot matter
+            status("  feasible witness verified on the full dense grid: remaining starts skipped", options)
+            break
     v = best.v  # the winner is always screened (the exchange loop needs its worst dense point)
     log = [{"start": [float(a) for a in x0], "status": c.sol.status, "iterations": c.sol.iterations,
             "x": [float(a) for a in c.sol.x], "sampled_worst_per_s": c.scenario_worst,
@@ -277,7 +291,12 @@ def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOption
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
         clock.ipopt += sol.time_s
         t0 = time.perf_counter()
-        v = s.verify(sol.x, scen)  # the full dense grid: after an exchange the loop usually stops
+        # The worst case usually moves to a neighbour of the last one: probe the last check's worst
+        # points first; a gap there already justifies the next exchange, else check in full.
+        top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
+        v = check_points(s.ev, sol.x, scen, v.dense.subset(top))
+        if _converged(v, spec):
+            v = s.verify(sol.x, scen)
         clock.verification += time.perf_counter() - t0
         status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap {v.gap:.2e} 1/s", options)
     return sol, v, scen, rounds, log

@@ -189,6 +189,13 @@ def screen_design(
     return _verification(scen, g_s, dense.subset(idx), np.concatenate([g_coarse, g_extra]), complete=False)
 
 
+def check_points(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, points: ScenarioSet,
+                 scenario_growth: np.ndarray | None = None) -> Verification:
+    """LAPACK check of ``x`` on the scenarios and on some dense ``points`` (``complete=False``)."""
+    g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
+    return _verification(scen, g_s, points, ev.growth(x, points)[0], complete=False)
+
+
 def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: np.ndarray, complete: bool) -> Verification:
     i_d, i_s = int(np.argmax(g_d)), int(np.argmax(g_s))
     if g_d[i_d] >= g_s[i_s]:
