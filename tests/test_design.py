@@ -386,3 +386,20 @@ def test_reported_design_always_has_the_full_dense_check(high):
     for objective in ("min_max_growth", "min_mass"):
         r = design_tmd(high, spec, QUIET, objective=objective)
         assert r.n_dense == spec.verification.dense_points * 5  # 2001 drift points x 5 tolerance corners
+
+
+def test_two_tmds_design_is_verified_and_screened_without_a_full_grid(high):
+    # Two TMDs (on y and x): six free variables, so the start screening uses Halton points (a 5^6
+    # grid would be 15625 designs); the design still ends verified on the full dense grid, and
+    # with twice the mass allowance it beats the best single TMD's verified worst case.
+    from tmd_design.design.solve import SCREEN_HALTON, screened_starts, setup
+
+    one = fast_spec(tolerances={"as_scenarios": False})
+    t = one.tmds[0]
+    two = one.model_copy(update={"tmds": (t, t.model_copy(update={"name": "tmd2", "dof": "x"})), "multistart": 2})
+    s = setup(high, two)
+    assert 5 ** 6 > SCREEN_HALTON and screened_starts(s, 2, "min_max_growth").shape == (2, 6)
+    r2, r1 = design_tmd(high, two, QUIET), design_tmd(high, one, QUIET)
+    assert r2.verified and r2.feasible and r2.n_dense == two.verification.dense_points
+    _check_optimum(high, r2, two)
+    assert r2.worst_case_growth_rate < r1.worst_case_growth_rate - 1.0

@@ -41,6 +41,8 @@ FEASIBILITY_SLACK_PER_S = 1e-9
 # more than this [1/s] (far below the 1e-3 1/s exchange tolerance); ties keep the earlier start.
 SELECTION_RESOLUTION_PER_S = 1e-6
 PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before a dense check
+SCREEN_GRID_MAX = 243  # start screening: full grid up to 3^5 / 5^3 designs (one TMD: 125)
+SCREEN_HALTON = 256  # else this many Halton designs
 PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange re-solve
 
 
@@ -110,7 +112,8 @@ def screened_starts(s: "Setup", count: int, objective: str, per_axis: int = 5, m
                     seed: int = 0, cache: dict | None = None) -> np.ndarray:
     """``count`` starts spread over the box and ranked by a cheap LAPACK screening.
 
-    Candidates: a ``per_axis`` uniform grid (cell centres) plus Halton points; score: worst case
+    Candidates: a ``per_axis`` uniform grid (cell centres) plus Halton points, or only
+    ``SCREEN_HALTON`` Halton points where the grid would exceed ``SCREEN_GRID_MAX``; score: worst case
     over the drift samples at the nominal tolerance corner (min_mass: mass plus an exact penalty).
     Picked greedily, best first, at least ``min_distance`` apart in the unit box, so the starts
     stay spread (different basins) but none wastes IPOPT iterations in a hopeless corner.
@@ -121,9 +124,12 @@ def screened_starts(s: "Setup", count: int, objective: str, per_axis: int = 5, m
     if free.size == 0:
         return space.center()[None]
     lo, span = space.lower[free], space.upper[free] - space.lower[free]
-    g = (np.arange(per_axis) + 0.5) / per_axis
-    U = np.stack(np.meshgrid(*[g] * free.size, indexing="ij"), axis=-1).reshape(-1, free.size)
-    U = np.vstack([U, qmc.Halton(d=free.size, seed=seed).random(max(count, 8))])
+    if per_axis**free.size <= SCREEN_GRID_MAX:
+        g = (np.arange(per_axis) + 0.5) / per_axis
+        U = np.stack(np.meshgrid(*[g] * free.size, indexing="ij"), axis=-1).reshape(-1, free.size)
+        U = np.vstack([U, qmc.Halton(d=free.size, seed=seed).random(max(count, 8))])
+    else:  # a full grid would explode with the TMD count (5^9 designs for 3 TMDs): Halton only
+        U = qmc.Halton(d=free.size, seed=seed).random(max(count, SCREEN_HALTON))
     X = space.expand(lo + span * U)
     nominal = np.all(s.scenarios.tolerance_factors == 1.0, axis=1)
     sub = s.scenarios.subset(np.flatnonzero(nominal)) if nominal.any() else s.scenarios
