@@ -423,9 +423,9 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
 class Designer:
     """An explicit cache of one (host, spec): the built NLP, scenarios and dense grids.
 
-    Building the IPOPT solver (``casadi.nlpsol``) is the largest fixed cost of a design; the
-    scenario data are NLP parameters, so one built problem serves every run, objective and
-    multi-start of the same (host, spec). Pass a ``Designer`` to :func:`design_tmd` /
+    Building the IPOPT solver (``casadi.nlpsol``) and the dense grids is the fixed cost of a
+    design (about 0.02 s on the shipped problem); the scenario data are NLP parameters, so one
+    built problem serves every run, objective and multi-start of the same (host, spec). Pass a ``Designer`` to :func:`design_tmd` /
     :func:`design_tmd_all` to reuse it; results then report ``setup_time_s = 0`` and the build
     time stays in :attr:`build_time_s`. Not frozen: it owns the compiled ``casadi`` solver.
     """
