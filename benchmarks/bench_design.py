@@ -58,13 +58,13 @@ def shipped_problem(repeats: int) -> dict:
     spec = spec.model_copy(update={"baselines": spec.baselines.model_copy(update={"enabled": False})})
     host = friction_oscillator(dict(HIGH_EDGE))
     b = spec.baselines
+    s = setup(host, spec)  # scenarios and evaluator for the DE baselines (built once, not timed)
     cold, call, de_time, rs, des = [], [], [], None, {}
     for _ in range(repeats):
         t0 = time.perf_counter()
         rs = design_tmd_all(host, spec, QUIET)
         call.append(time.perf_counter() - t0)
         cold.append(rs[0].setup_time_s + sum(r.total_time_s for r in rs))
-        s = setup(host, spec)
         t_de = 0.0
         for obj in spec.objectives:
             margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if obj == "min_mass" else 0.0)

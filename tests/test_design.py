@@ -369,7 +369,7 @@ def test_screening_is_a_lower_bound_and_finds_a_smooth_maximum(high):
     from tmd_design.design.verify import screen_design, verify_design
 
     s = setup(high, fast_spec())
-    x = np.array([0.15, 0.8141, 0.0153])
+    x = np.array([0.15, 0.8141, 0.0153])  # the shipped min-max optimum, rounded (results/brake_moan_260hz)
     full = verify_design(s.ev, x, s.scenarios, s.axes, s.corners, s.counts, s.dense)
     scr = screen_design(s.ev, x, s.scenarios, s.dense, s.counts)
     assert full.complete and not scr.complete

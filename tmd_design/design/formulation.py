@@ -187,6 +187,17 @@ def pair_factors(lam_hat: np.ndarray, real_tol: float = 1e-9) -> tuple[np.ndarra
     return np.array(b)[order], np.array(c)[order]
 
 
+def to_shifted(beta, c, z, s2: float):
+    """(B, C) = (beta + z, c + s2 (z^2 + 2 beta z)): factor l^2 + b l + c of p(l) as the factor of
+    p(mu + t), t = s_t z, b = 2 s_t beta, s2 = s_t^2 (numpy arrays or CasADi columns)."""
+    return beta + z, c + s2 * (z**2 + 2.0 * beta * z)
+
+
+def from_shifted(B, C, z, s2: float):
+    """Inverse of :func:`to_shifted`: (beta, c) = (B - z, C - 2 s2 B z + s2 z^2)."""
+    return B - z, C - 2.0 * s2 * B * z + s2 * z**2
+
+
 def _sparse(Sym, rows: list, cols: list, values, nrow: int, ncol: int):
     """Sparse ``Sym`` matrix with ``values[k]`` at (rows[k], cols[k]) (no duplicates)."""
     sp, position = ca.Sparsity.triplet(nrow, ncol, rows, cols, True)
@@ -223,7 +234,7 @@ def _blockwise_derivatives(Sym, g1: ca.SX, args: tuple, nlp: dict, n_slots: int,
     J = _sparse(Sym, rows, cols, Jall.nz[:], n_g, n_w)
     hmap = ca.Function("hess1", [u, z, fac, data, lam], [Hdd, Hdf, Hff]).map("hess_map", "serial", n_slots, [0, 1], [0])
     Hdd_sum, Hdf_all, Hff_all = hmap(U, Z, F, P, ca.reshape(Lg, ng1, n_slots))
-    rows, cols = list(Hdd.sparsity().get_triplet()[0]), list(Hdd.sparsity().get_triplet()[1])
+    rows, cols = (list(v) for v in Hdd.sparsity().get_triplet())
     r, c = Hdf.sparsity().get_triplet()
     rows += [a for j in range(n_slots) for a in r]
     cols += [nd + nfs * j + b for j in range(n_slots) for b in c]
@@ -343,23 +354,13 @@ class EpigraphProblem:
             # Unknowns B_k = (b_k + 2 t) / (2 s_t) and C_k = t^2 + b_k t + c_k, the coefficients of
             # factor k of p_s(mu + t): its roots have real part <= t iff B_k >= 0 and C_k >= 0, so
             # the two root conditions become bounds and only the coefficient match stays a constraint.
-            B = [fac[k] for k in range(nf)]
-            C = [fac[nf + k] for k in range(nf)]
-            beta = [Bk - z for Bk in B]
-            c = [Ck - 2.0 * s2 * Bk * z + s2 * z**2 for Bk, Ck in zip(B, C)]
+            beta, c = from_shifted(fac[:nf], fac[nf:], z, s2)
         else:
-            beta = [fac[k] for k in range(nf)]
-            c = [fac[nf + k] for k in range(nf)]
-        prod = _product_coefficients([2.0 * self.s_t * bk for bk in beta], c)
-        match = ca.vertcat(*prod[: 2 * nf]) - a
-        if self.shifted:
-            g1 = match
-        else:
-            g1 = ca.vertcat(
-                match,
-                ca.vertcat(*[bk + z for bk in beta]),
-                ca.vertcat(*[ck + s2 * (z**2 + 2.0 * bk * z) for bk, ck in zip(beta, c)]),
-            )
+            beta, c = fac[:nf], fac[nf:]
+        prod = _product_coefficients([2.0 * self.s_t * beta[k] for k in range(nf)], [c[k] for k in range(nf)])
+        g1 = ca.vertcat(*prod[: 2 * nf]) - a
+        if not self.shifted:
+            g1 = ca.vertcat(g1, *to_shifted(beta, c, z, s2))  # the root conditions, >= 0
         G = ca.Function("scenario", [u, z, fac, data], [g1])
 
         # The whole NLP: unknowns w = [u, z, vec(F)], parameters [weights, vec(P)]; in SX (the
@@ -461,19 +462,13 @@ class EpigraphProblem:
 
     def _shift(self, F: np.ndarray, z: float) -> np.ndarray:
         """(beta, c) factor unknowns -> the NLP's (B, C) at epigraph value z (identity if plain)."""
-        if not self.shifted:
-            return F
-        nf, s2 = self.n_fac, self.s_t**2
-        beta, c = F[:nf], F[nf:]
-        return np.vstack([beta + z, c + s2 * (z**2 + 2.0 * beta * z)])
+        nf = self.n_fac
+        return np.vstack(to_shifted(F[:nf], F[nf:], z, self.s_t**2)) if self.shifted else F
 
     def _unshift(self, F: np.ndarray, z: float) -> np.ndarray:
         """Inverse of :meth:`_shift`."""
-        if not self.shifted:
-            return F
-        nf, s2 = self.n_fac, self.s_t**2
-        B, C = F[:nf], F[nf:]
-        return np.vstack([B - z, C - 2.0 * s2 * B * z + s2 * z**2])
+        nf = self.n_fac
+        return np.vstack(from_shifted(F[:nf], F[nf:], z, self.s_t**2)) if self.shifted else F
 
     def solve(
         self,

@@ -166,6 +166,13 @@ class _Clock:
     ipopt: float = 0.0
     verification: float = 0.0
 
+    def lapack(self, check, *args):
+        """``check(*args)``, its time added to ``verification``."""
+        t0 = time.perf_counter()
+        out = check(*args)
+        self.verification += time.perf_counter() - t0
+        return out
+
 
 class _Candidate:
     """One multi-start result; its screening check is computed on first use only.
@@ -176,9 +183,7 @@ class _Candidate:
 
     def __init__(self, s: "Setup", sol: NLPSolution, clock: _Clock) -> None:
         self.s, self.sol, self.clock = s, sol, clock
-        t0 = time.perf_counter()
-        self.scenario_growth = s.ev.growth(sol.x, s.scenarios)[0]
-        clock.verification += time.perf_counter() - t0
+        self.scenario_growth = clock.lapack(s.ev.growth, sol.x, s.scenarios)[0]
         self.scenario_worst = float(self.scenario_growth.max())
         self._v: Verification | None = None
 
@@ -189,17 +194,13 @@ class _Candidate:
     @property
     def v(self) -> Verification:
         if self._v is None:
-            t0 = time.perf_counter()
-            self._v = self.s.screen(self.sol.x, self.s.scenarios, self.scenario_growth)
-            self.clock.verification += time.perf_counter() - t0
+            self._v = self.clock.lapack(self.s.screen, self.sol.x, self.s.scenarios, self.scenario_growth)
         return self._v
 
     def full_check(self) -> Verification:
         """Replace the screening by the full dense check (computed once)."""
         if self._v is None or not self._v.complete:
-            t0 = time.perf_counter()
-            self._v = self.s.verify(self.sol.x, self.s.scenarios, self.scenario_growth)
-            self.clock.verification += time.perf_counter() - t0
+            self._v = self.clock.lapack(self.s.verify, self.sol.x, self.s.scenarios, self.scenario_growth)
         return self._v
 
     def share(self, other: "_Candidate") -> None:
@@ -219,9 +220,7 @@ def _beats_worst(a: _Candidate, b: _Candidate) -> bool:
     if a.scenario_worst >= bar:
         return False
     top = np.argsort(b.v.dense_growth)[-PROBE_POINTS:]
-    t0 = time.perf_counter()
-    probe = float(a.s.ev.growth(a.sol.x, b.v.dense.subset(top)).max())
-    a.clock.verification += time.perf_counter() - t0
+    probe = float(a.clock.lapack(a.s.ev.growth, a.sol.x, b.v.dense.subset(top)).max())
     if probe >= bar:
         return False
     return a.v.worst_case_growth_rate < bar
@@ -284,9 +283,7 @@ def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOption
         stop = (_converged(v, spec) or rounds >= spec.verification.max_exchange_rounds
                 or (witness and v.worst_case_growth_rate <= limit))
         if stop and not v.complete:
-            t0 = time.perf_counter()
-            v = s.verify(sol.x, scen)
-            clock.verification += time.perf_counter() - t0
+            v = clock.lapack(s.verify, sol.x, scen)
             continue
         if stop:
             break
@@ -296,15 +293,11 @@ def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOption
         rounds += 1
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
         clock.ipopt += sol.time_s
-        t0 = time.perf_counter()
         # The worst case usually moves to a neighbour of the last one: probe the last check's worst
-        # points first; a gap there already justifies the next exchange, else check in full.
+        # points first; a gap there already justifies the next exchange, else (loop top) check in full.
         top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
-        v = check_points(s.ev, sol.x, scen, v.dense.subset(top))
-        if _converged(v, spec):
-            v = s.verify(sol.x, scen)
-        clock.verification += time.perf_counter() - t0
-        status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap {v.gap:.2e} 1/s", options)
+        v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top))
+        status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap at the probed points {v.gap:.2e} 1/s", options)
     return sol, v, scen, rounds, log
 
 
@@ -384,9 +377,7 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
             f"(min-max optimum), above -margin = {-spec.margin_per_s:.4f} 1/s; IPOPT on min_mass: {sol.status}. "
             "Reported design: the min-max optimum (best found)."
         )
-        tv = time.perf_counter()
-        v = s.verify(minmax.x, s.scenarios)
-        clock.verification += time.perf_counter() - tv
+        v = clock.lapack(s.verify, minmax.x, s.scenarios)
         best = NLPSolution(minmax.x, sol.z, sol.growth_bound_per_s, sol.status, sol.success, sol.iterations,
                            sol.time_s, sol.constraint_violation, sol.objective, sol.n_scenarios, sol.w)
         return _result(s, objective, best, v, s.scenarios, 0, minmax.multistart, clock, t0, False, False,

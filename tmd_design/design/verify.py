@@ -143,7 +143,7 @@ def verify_design(
     ``dense`` may pass that grid precomputed (it must be the one ``axes, corners, counts`` give);
     ``scenario_growth`` the LAPACK growth rates of ``x`` on ``scen`` when already computed.
     """
-    g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
+    g_s = _scenario_growth(ev, x, scen, scenario_growth)
     if dense is None:
         dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
     return _verification(scen, g_s, dense, ev.growth(x, dense)[0], complete=True)
@@ -167,13 +167,13 @@ def screen_design(
     marked ``complete=False``. Where the growth curve is resolved at ``stride`` spacing it finds
     the dense maximum, at about an eighth of the cost (1-D, 2001 points, stride 10).
     """
-    g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
+    g_s = _scenario_growth(ev, x, scen, scenario_growth)
     counts = tuple(int(c) for c in counts)
     n_points = int(np.prod(counts))
     n_corners = len(dense) // n_points
-    shape = counts + (n_corners,)
     if len(dense) != n_points * n_corners:
         raise ValueError(f"dense grid of {len(dense)} scenarios does not match counts {counts}")
+    shape = counts + (n_corners,)
     picks = [np.unique(np.r_[np.arange(0, c, stride), c - 1]) for c in counts]
     index = np.arange(len(dense)).reshape(shape)
     coarse = index[np.ix_(*picks, np.arange(n_corners))].ravel()
@@ -192,8 +192,12 @@ def screen_design(
 def check_points(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, points: ScenarioSet,
                  scenario_growth: np.ndarray | None = None) -> Verification:
     """LAPACK check of ``x`` on the scenarios and on some dense ``points`` (``complete=False``)."""
-    g_s = ev.growth(x, scen)[0] if scenario_growth is None else np.asarray(scenario_growth, dtype=float)
+    g_s = _scenario_growth(ev, x, scen, scenario_growth)
     return _verification(scen, g_s, points, ev.growth(x, points)[0], complete=False)
+
+
+def _scenario_growth(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, given: np.ndarray | None) -> np.ndarray:
+    return ev.growth(x, scen)[0] if given is None else np.asarray(given, dtype=float)
 
 
 def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: np.ndarray, complete: bool) -> Verification:
