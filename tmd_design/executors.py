@@ -30,7 +30,7 @@ import numpy as np
 from .parameters import ParameterSpace
 from .progress import RunOptions, progress
 from .recipe import ModelRecipe, cached_space, recipe_from_space
-from .stability import SQRT_EPS
+from .stability import neutral_tolerance_of
 
 ExecutorKind = Literal["serial", "processes", "dask"]
 DEFAULT_CHUNK = 4096
@@ -190,7 +190,7 @@ def spectral_abscissa_task(task: SpectralTask) -> np.ndarray:
     ok = np.isfinite(A).all(axis=(1, 2))
     ev = np.linalg.eigvals(A[ok])
     out[0, ok] = ev.real.max(axis=-1)
-    out[1, ok] = 10.0 * SQRT_EPS * np.abs(ev).max(axis=-1)
+    out[1, ok] = neutral_tolerance_of(ev)
     return out
 
 

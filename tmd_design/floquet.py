@@ -27,7 +27,7 @@ import numpy as np
 
 from .models import SymbolicModel
 from .progress import RunOptions, progress
-from .stability import neutral_tolerance, spectral_abscissa
+from .stability import abscissa_and_tolerance, time_scale
 
 Kind = Literal["factor", "absolute"]
 Method = Literal["adams", "bdf"]
@@ -141,9 +141,7 @@ class FloquetSolver:
 
     @cached_property
     def omega_ref(self) -> float:
-        A = np.array(self.model.state_function(self._base))
-        w = float(np.abs(np.linalg.eigvals(A)).max())
-        return w if w > 0 else 1.0
+        return time_scale(np.array(self.model.state_function(self._base)))
 
     def _p_of(self, r: ca.SX) -> ca.SX:
         i = self.model.index(self.parameter)
@@ -185,14 +183,13 @@ class FloquetSolver:
         never swamps a strongly decaying (or growing) monodromy matrix; the product of the
         segment matrices is then accurate in relative terms.
         """
-        sig, _ = self.frozen(r0, amplitude)
-        rate = float(np.max(np.abs(sig)))
-        return int(min(4096, max(1, np.ceil(rate / frequency_hz / 2.0))))
+        return _segments(self.frozen(r0, amplitude)[0], frequency_hz)
 
-    def monodromy(self, r0: float, amplitude: float, frequency_hz: float) -> np.ndarray:
-        """Phi(T) in the scaled state [q, q'/omega_ref] (same eigenvalues as in SI)."""
+    def monodromy(self, r0: float, amplitude: float, frequency_hz: float, n_segments: int | None = None) -> np.ndarray:
+        """Phi(T) in the scaled state [q, q'/omega_ref] (same eigenvalues as in SI); ``n_segments``
+        as :meth:`segments` gives, when already known."""
         n2 = 2 * self.model.n_dof
-        K = self.segments(r0, amplitude, frequency_hz)
+        K = self.segments(r0, amplitude, frequency_hz) if n_segments is None else n_segments
         Phi = np.eye(n2)
         for k in range(K):
             res = self._integrator(x0=np.eye(n2).ravel(order="F"), p=[r0, amplitude, frequency_hz, k / K, 1.0 / K])
@@ -207,17 +204,15 @@ class FloquetSolver:
         i = self.model.index(self.parameter)
         P = np.tile(self._base, (r.size, 1))
         P[:, i] = r * self._base[i] if self.kind == "factor" else r
-        A = self.model.state_matrices(P)
-        return np.atleast_1d(spectral_abscissa(A)), np.atleast_1d(neutral_tolerance(A))
+        return abscissa_and_tolerance(self.model.state_matrices(P))
 
     def solve(self, r0: float, amplitude: float, frequency_hz: float) -> FloquetResult:
         """Multipliers, exponent and frozen-time predictions for one (r0, a, f)."""
         if not frequency_hz > 0:
             raise ValueError(f"frequency_hz must be > 0, got {frequency_hz}")
-        rho = np.linalg.eigvals(self.monodromy(r0, amplitude, frequency_hz))
-        with np.errstate(divide="ignore"):
-            exponent = float(np.max(np.log(np.abs(rho)))) * frequency_hz
         sig, tol = self.frozen(r0, amplitude)
+        rho = np.linalg.eigvals(self.monodromy(r0, amplitude, frequency_hz, _segments(sig, frequency_hz)))
+        exponent = _exponent(rho, frequency_hz)
         return FloquetResult(
             parameter=self.parameter,
             kind=self.kind,
@@ -354,6 +349,18 @@ class FloquetMap:
         )
 
 
+def _segments(frozen_abscissa: np.ndarray, frequency_hz: float) -> int:
+    """Segments per period so that none grows or decays by more than e^2 (see ``segments``)."""
+    rate = float(np.max(np.abs(frozen_abscissa)))
+    return int(min(4096, max(1, np.ceil(rate / frequency_hz / 2.0))))
+
+
+def _exponent(multipliers: np.ndarray, frequency_hz: float) -> float:
+    """Floquet exponent [1/s]: max log |rho| per period times the frequency."""
+    with np.errstate(divide="ignore"):
+        return float(np.max(np.log(np.abs(multipliers)))) * frequency_hz
+
+
 def floquet_map(
     host: SymbolicModel,
     parameter: str,
@@ -374,14 +381,14 @@ def floquet_map(
     ex = np.full((f.size, a.size), math.nan)
     fmax = np.full_like(ex, math.nan)
     fmean = np.full_like(ex, math.nan)
-    for j, ai in enumerate(a):  # frozen predictions do not depend on f
-        sig, tol = solver.frozen(r0, ai)
+    frozen = [solver.frozen(r0, ai) for ai in a]  # frozen predictions do not depend on f
+    for j, (sig, tol) in enumerate(frozen):
         sig = np.where(np.abs(sig) <= tol, 0.0, sig)  # LAPACK noise on neutral modes is not growth
         fmax[:, j], fmean[:, j] = sig.max(), sig.mean()
     cells = [(i, j) for i in range(f.size) for j in range(a.size)]
     for i, j in progress(cells, "Floquet map", options, total=len(cells)):
-        rho = np.linalg.eigvals(solver.monodromy(r0, a[j], f[i]))
-        ex[i, j] = float(np.max(np.log(np.abs(rho)))) * f[i]
+        rho = np.linalg.eigvals(solver.monodromy(r0, a[j], f[i], _segments(frozen[j][0], f[i])))
+        ex[i, j] = _exponent(rho, f[i])
     tol = np.array([solver.neutral_tolerance(fi) for fi in f])[:, None] * np.ones((1, a.size))
     return FloquetMap(parameter, kind, float(r0), a, f, ex, fmax, fmean, label, tol)
 

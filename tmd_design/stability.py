@@ -28,16 +28,31 @@ def eigenvalues(A: np.ndarray) -> np.ndarray:
 
 def spectral_abscissa(A: np.ndarray) -> np.ndarray | float:
     """max Re(lambda) of one state matrix (float) or of each in a stack (array)."""
-    ev = eigenvalues(A)
-    out = ev.real.max(axis=-1)
+    out = eigenvalues(A).real.max(axis=-1)
     return float(out) if np.ndim(out) == 0 else out
+
+
+def neutral_tolerance_of(ev: np.ndarray) -> np.ndarray:
+    """10 sqrt(eps) times the spectral radius of each eigenvalue set (last axis)."""
+    return 10.0 * SQRT_EPS * np.abs(ev).max(axis=-1)
 
 
 def neutral_tolerance(A: np.ndarray) -> np.ndarray | float:
     """Growth rates below this are numerically zero: 10 sqrt(eps) times the spectral radius."""
-    ev = eigenvalues(A)
-    out = 10.0 * SQRT_EPS * np.abs(ev).max(axis=-1)
+    out = neutral_tolerance_of(eigenvalues(A))
     return float(out) if np.ndim(out) == 0 else out
+
+
+def time_scale(A: np.ndarray) -> float:
+    """Spectral radius [rad/s] of one state matrix, the nondimensional time scale (1 if it is 0)."""
+    w = float(np.abs(eigenvalues(A)).max())
+    return w if w > 0 else 1.0
+
+
+def abscissa_and_tolerance(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(spectral abscissa, neutral tolerance) of a stack from one LAPACK pass."""
+    ev = eigenvalues(A)
+    return np.atleast_1d(ev.real.max(axis=-1)), np.atleast_1d(neutral_tolerance_of(ev))
 
 
 @dataclass(frozen=True)
@@ -113,7 +128,11 @@ def sorted_eigenvalues(A: np.ndarray) -> np.ndarray:
     does (imaginary and real parts against the parameter). Real eigenvalue pairs (overdamped
     modes) are kept with Im = 0.
     """
-    ev = eigenvalues(A)
+    return upper_sorted(eigenvalues(A))
+
+
+def upper_sorted(ev: np.ndarray) -> np.ndarray:
+    """The Im >= 0 half of each eigenvalue set, sorted by imaginary part (see sorted_eigenvalues)."""
     ev = np.atleast_2d(ev)
     n = ev.shape[-1] // 2
     # Sort by imag descending; the upper n are the Im >= 0 members (real pairs split evenly).

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..models import state_matrix
 from ..progress import RunOptions, progress
-from ..stability import neutral_tolerance
+from ..stability import abscissa_and_tolerance
 from ..studies.critical import critical_values
 from .pi_groups import (
     pi_groups,
@@ -52,8 +52,8 @@ def slice_growth_rate(problem: NondimensionalProblem, pi1, pi2) -> np.ndarray:
 def _onsets_along_pi1(problem: NondimensionalProblem, pi2: float, grid: np.ndarray) -> list[float]:
     """All stability changes along Pi1 at fixed Pi2 (grid bracket + brentq)."""
     A = _slice_state_matrices(problem, grid, np.full_like(grid, pi2))
-    sigma = np.linalg.eigvals(A).real.max(axis=-1)
-    tol = float(np.max(neutral_tolerance(A)))
+    sigma, tol = abscissa_and_tolerance(A)
+    tol = float(np.max(tol))
 
     def f(x: float) -> float:
         return float(slice_growth_rate(problem, x, pi2))

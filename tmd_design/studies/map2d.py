@@ -12,7 +12,7 @@ from matplotlib.colors import TwoSlopeNorm
 from ..parameters import ParameterSpace
 from ..plotting import figure, pretty, save
 from ..progress import RunOptions, progress
-from ..stability import neutral_tolerance, spectral_abscissa
+from ..stability import abscissa_and_tolerance
 
 CHUNK = 20000
 
@@ -118,8 +118,9 @@ def spectral_abscissa_grid(space: ParameterSpace, xp: str, x: np.ndarray, yp: st
     for s in progress(starts, "map", options, total=len(starts)):
         cols = {xp: xs[s:s + CHUNK], yp: ys[s:s + CHUNK]}
         A = space.state_matrices(cols, overrides)
-        out[s:s + CHUNK] = spectral_abscissa(A)
-        tol = max(tol, float(np.max(neutral_tolerance(A))))
+        sigma, tol_chunk = abscissa_and_tolerance(A)
+        out[s:s + CHUNK] = sigma
+        tol = max(tol, float(np.max(tol_chunk)))
     return out.reshape(X.shape), tol
 
 

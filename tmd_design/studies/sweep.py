@@ -10,7 +10,7 @@ import numpy as np
 
 from ..parameters import ParameterSpace
 from ..plotting import figure, mark_zero, pretty, save
-from ..stability import SQRT_EPS, eigenvalues, sorted_eigenvalues, spectral_abscissa
+from ..stability import SQRT_EPS, eigenvalues, sorted_eigenvalues, spectral_abscissa, upper_sorted
 from .closed_form import closed_form_boundaries
 from .critical import coalescence, critical_values
 
@@ -146,10 +146,11 @@ class SweepResult:
 
 def _curve(space: ParameterSpace, parameter: str, grid: np.ndarray, overrides: Mapping[str, float], label: str) -> Curve:
     A = space.state_matrices({parameter: grid}, overrides)
-    ev = sorted_eigenvalues(A)
-    sigma = spectral_abscissa(A)
-    radius = np.abs(eigenvalues(A)).max()
-    tol = 10.0 * SQRT_EPS * float(radius)
+    lam = eigenvalues(A)
+    ev = upper_sorted(lam)
+    sigma = lam.real.max(axis=-1)
+    radius = float(np.abs(lam).max())
+    tol = 10.0 * SQRT_EPS * radius
 
     def sa(x: float) -> float:
         return float(spectral_abscissa(space.state_matrices({parameter: [x]}, overrides)[0]))

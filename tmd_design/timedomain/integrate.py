@@ -28,7 +28,7 @@ import casadi as ca
 import numpy as np
 
 from ..models import SymbolicModel
-from ..stability import spectral_abscissa
+from ..stability import spectral_abscissa, time_scale
 from .scenarios import ParameterVariation, Scenario
 
 Method = Literal["adams", "bdf", "rk"]
@@ -292,9 +292,7 @@ def frozen_abscissa(
 
 def reference_frequency(model: SymbolicModel, values: Mapping[str, float] | None = None) -> float:
     """Largest |lambda| [rad/s] of the nominal state matrix (the time scale), 1 if all vanish."""
-    A = np.array(model.state_function(model.parameter_vector(values)))
-    w = float(np.abs(np.linalg.eigvals(A)).max())
-    return w if w > 0 else 1.0
+    return time_scale(np.array(model.state_function(model.parameter_vector(values))))
 
 
 def initial_state(dof_names: Sequence[str], displacement: Mapping[str, float], velocity: Mapping[str, float]):
@@ -350,7 +348,7 @@ def simulate(
         for var in scenario.variations
     }
     A0 = model.state_matrices(parameter_history(model, [0.0], vals, scenario.variations))[0]
-    w = float(np.abs(np.linalg.eigvals(A0)).max()) or 1.0  # time scale from the system at t = 0
+    w = time_scale(A0)  # from the system at t = 0
     traj = integrate_second_order(
         name or f"{scenario.name}:{model.name}", model.dof_names, accel, q0, v0, scenario.duration_s, w,
         options, bound, signals,
