@@ -63,7 +63,7 @@ def test_shipped_problem_matches_fsolve_and_lapack(shipped):
     assert p["ky_N_per_m"] == pytest.approx(2603081.94, rel=1e-8)
     assert p["kc_N_per_m"] == pytest.approx(1301540.97, rel=1e-8)
     # Closed form d = 2 zeta m omega_t.
-    assert p["dx_N_s_per_m"] == pytest.approx(32.6725636, rel=1e-9)
+    assert p["dx_N_s_per_m"] == pytest.approx(D_MODAL, rel=1e-12)
     assert p["dy_N_s_per_m"] == pytest.approx(D_MODAL, rel=1e-12)
     # Independent LAPACK check in the test: dominant eigenvalue 12.8 + i 2 pi 260 to 1e-6.
     ev = _lapack(p)
@@ -77,7 +77,7 @@ def test_shipped_problem_matches_fsolve_and_lapack(shipped):
 
 def test_shipped_summary_is_json_and_complete(shipped, tmp_path):
     summary = shipped.to_summary()
-    json.dumps(summary)
+    json.dumps(summary, allow_nan=False)
     for key in ("status", "parameters", "dominant_eigenvalue", "frequency_hz", "growth_rate", "iterations",
                 "ipopt_status", "residuals", "solve_time_s", "moved_parameters"):
         assert key in summary

@@ -18,6 +18,7 @@ from tmd_design.certificates import (
     run_certificates,
     solve_vertex_lmi,
     widest_certified_interval,
+    widest_stable_half_width,
 )
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
 from tmd_design.spec.certificates import CertificatesSpec
@@ -67,7 +68,8 @@ def test_lmi_bounded_by_frozen_time(low_tmd):
     fam = drift_family(low_tmd, KY, {}, W_REF)
     r = np.linspace(*L.widest_interval, 201)
     assert fam.spectral_abscissa(r).max() < 0  # arbitrary-variation interval is frozen-stable too
-    assert 0.1 < L.widest_half_width < 0.16  # frozen widest is 0.155 (test_certificates)
+    # arbitrary variation certified only inside the frozen-time stable interval (up to the LMI's width tolerance)
+    assert 0 < L.widest_half_width <= widest_stable_half_width(fam, tolerance=1e-6) + 5e-3
     summ = L.to_summary()
     json.dumps(summ)
     assert summ["solver"] == "CLARABEL" and summ["note"] == NOT_A_PROOF

@@ -17,6 +17,7 @@ from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_t
 from tmd_design.progress import RunOptions
 from tmd_design.spec.claims import ClaimsSpec
 from tmd_design.stability import spectral_abscissa
+from tmd_design.reference_hosts import LOW_EDGE
 
 QUIET = RunOptions(quiet=True)
 
@@ -46,8 +47,7 @@ REQUIRED_SECTIONS = {
 SCALE = 130154.097
 MAIN = dict(kx_N_per_m=11 * SCALE, ky_N_per_m=20 * SCALE, kc_N_per_m=10 * SCALE, mu=0.366279657,
             dx_N_s_per_m=32.6725636, dy_N_s_per_m=32.6725636)
-VARIANT = dict(kx_N_per_m=2367975.026, ky_N_per_m=2215240.636, kc_N_per_m=753252.8556, mu=0.1587894052,
-               dx_N_s_per_m=26.79150215, dy_N_s_per_m=26.79150215)
+VARIANT = dict(LOW_EDGE)
 
 
 @pytest.fixture(scope="module")

@@ -22,7 +22,6 @@ from tmd_design.reference_hosts import HIGH_EDGE
 
 QUIET = RunOptions(quiet=True)
 # Calibrated brake-moan host (contract): seed ratios 11:20:10 times s = 130154.097, 1 % damping at 260 Hz.
-S = 130154.097
 CALIBRATED = dict(HIGH_EDGE)
 TMD = TMDSpec(mass_ratio=0.05, tuning_ratio=1.0, damping_ratio=0.1, reference_frequency_hz=260.0)
 

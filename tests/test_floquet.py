@@ -74,7 +74,13 @@ def test_map_shapes_and_frozen_independent_of_frequency():
     host = friction_oscillator(EDGE)
     fm = floquet_map(host, "ky_N_per_m", 1.0, [0.0, 0.2], [1.0, 4.0], options=RunOptions(quiet=True))
     assert fm.exponent_per_s.shape == (2, 2)
-    assert np.allclose(fm.frozen_max_per_s[0], fm.frozen_max_per_s[1])
+    # frozen-time max over one period, recomputed here: ky = (1 + a sin(2 pi s)) ky_nominal at 256 phases
+    i = host.index("ky_N_per_m")
+    for j, a in enumerate([0.0, 0.2]):
+        P = np.tile(host.parameter_vector(), (256, 1))
+        P[:, i] *= 1.0 + a * np.sin(2 * np.pi * np.arange(256) / 256)
+        ref = spectral_abscissa(host.state_matrices(P)).max()
+        assert np.allclose(fm.frozen_max_per_s[:, j], ref, rtol=1e-12)  # every frequency row
     # a = 0 column: exponent = 12.8 at every frequency
     assert np.allclose(fm.exponent_per_s[:, 0], 12.8, rtol=1e-5)
     s = fm.to_summary()
@@ -82,10 +88,12 @@ def test_map_shapes_and_frozen_independent_of_frequency():
 
 
 def test_solver_reuse_matches_fresh():
-    solver = FloquetSolver(friction_oscillator({"mu": 0.5}), "ky_N_per_m", "absolute")
-    r1 = solver.solve(25.0, 5.0, 1.0)
-    r2 = solver.solve(25.0, 5.0, 1.0)
-    assert r1.exponent_per_s == r2.exponent_per_s
+    # A solver reused after another (r0, a, f) gives what a freshly built one gives.
+    model = friction_oscillator({"mu": 0.5})
+    fresh = FloquetSolver(model, "ky_N_per_m", "absolute").solve(25.0, 5.0, 1.0)
+    solver = FloquetSolver(model, "ky_N_per_m", "absolute")
+    solver.solve(25.0, 2.0, 3.0)
+    assert solver.solve(25.0, 5.0, 1.0).exponent_per_s == pytest.approx(fresh.exponent_per_s, abs=1e-12)
 
 
 def test_strongly_decaying_monodromy_keeps_its_accuracy():

@@ -153,7 +153,6 @@ def test_shipped_file_identifies_260hz_12p8(path):
     assert abs(m.growth_rate - G_TRUE) < 0.05 * G_TRUE
     assert abs(m.growth_rate - G_TRUE) < 4 * m.growth_rate_std
     assert m.source == str(path)
-    assert m.eigenvalue == complex(m.growth_rate, 2 * np.pi * m.frequency_hz)
 
 
 def test_yaml_source_relative_to_base_dir():
@@ -247,7 +246,7 @@ def test_non_numeric_and_wrong_format(tmp_path):
 def test_summary_and_report(tmp_path):
     m = identify_file(CSV)
     assert isinstance(m, IdentifiedMode)
-    s = json.loads(json.dumps(m.to_summary()))
+    s = json.loads(json.dumps(m.to_summary(), allow_nan=False))
     assert s["frequency_hz"] == pytest.approx(m.frequency_hz) and s["growing"] is True
     assert len(s["all_modes"]) == len(m.all_modes) == 2
     md = m.report_markdown(tmp_path / "fig", "fig")

@@ -41,7 +41,7 @@ def test_runner_summary_and_report(tmp_path):
     res = run_nondimensional(spec, CALIBRATED, "springs", [tmd], RunOptions(quiet=True), "calibrated brake moan")
     summary = json.loads(json.dumps(res.to_summary(), allow_nan=False))
     assert summary["round_trip"]["eigenvalue_rel_error"] < 1e-12
-    assert summary["groups"]["pi1_mu_KN"] == pytest.approx(0.366279657 * 1.25, rel=1e-9)
+    assert summary["groups"]["pi1_mu_KN"] == pytest.approx(CALIBRATED["mu"] * 1.25, rel=1e-12)  # KN = 1 + Ks/2
     assert summary["pi_map"]["boundary_max_abs_error_closed_form_vs_numeric"] < 1e-8
     assert summary["collapse"]["two_groups_determine_stability"] is False
     assert [m["label"] for m in summary["pi_map"]["marks"]] == ["calibrated brake moan", "seed"]

@@ -73,8 +73,8 @@ def test_envelope_growth_rate_matches_eigenvalue(values, duration):
     model = friction_oscillator(values)
     sigma = spectral_abscissa(_A(model))
     sc = Scenario("g", duration, initial_displacement_m={"x": 1e-3})
-    tr, _, _ = simulate(model, sc, IntegratorOptions(divergence_factor=1e12))
-    r = analyse("g", "host", tr, *simulate(model, sc)[1:])
+    tr, ta, sig = simulate(model, sc, IntegratorOptions(divergence_factor=1e12))
+    r = analyse("g", "host", tr, ta, sig)
     rates = r.envelope.finite_window_rates
     late = float(np.mean(rates[len(rates) // 2:]))
     assert abs(late / sigma - 1) < 0.01, (late, sigma)

@@ -10,6 +10,7 @@ from pathlib import Path
 
 def main_identify(argv: list[str]) -> int:
     from .identify import SignalError, identify_file
+    from .jsonsafe import json_safe
     from .report.output import atomic_directory
 
     p = argparse.ArgumentParser(prog="tmd-design identify",
@@ -37,7 +38,7 @@ def main_identify(argv: list[str]) -> int:
         with atomic_directory(args.out) as tmp:
             text = mode.report_markdown(tmp, ".")
             (tmp / "report.md").write_text(f"# Identification: {args.file.name}\n\n" + text, encoding="utf-8")
-            (tmp / "summary.json").write_text(json.dumps({"identification": mode.to_summary()}, indent=2))
+            (tmp / "summary.json").write_text(json.dumps(json_safe({"identification": mode.to_summary()}), indent=2, allow_nan=False))
         if not args.quiet:
             print(f"written to {args.out}", file=sys.stderr)
     return 0 if mode.growing else 1

@@ -9,15 +9,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..jsonsafe import json_float as _f
+
 STATUS_OK = "ok"
-
-
-def _f(x: float | None) -> float | None:
-    """JSON-safe float (NaN/inf become None)."""
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
 
 
 @dataclass(frozen=True)

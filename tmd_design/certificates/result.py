@@ -7,14 +7,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..jsonsafe import json_float as _f
+
 NOT_A_PROOF = (
     "A failed LMI (infeasible or unverified) is not a proof of instability: a common quadratic "
     "Lyapunov function is sufficient, not necessary, for stability under arbitrary time variation."
 )
-
-
-def _f(x: float | None) -> float | None:
-    return None if x is None or not np.isfinite(x) else float(x)
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import binomtest, norm, spearmanr
 
+from ..jsonsafe import json_float as _num
+
 QUANTILES = (0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99)
 
 
@@ -65,11 +67,6 @@ class Influence:
             "p_unstable_top_quartile": _num(self.p_unstable_top_quartile),
             "quartile_difference": _num(self.quartile_difference),
         }
-
-
-def _num(x: float) -> float | None:
-    """JSON-safe number: None for NaN or infinity."""
-    return None if not np.isfinite(x) else float(x)
 
 
 def influence(X: np.ndarray, names: Sequence[str], sigma: np.ndarray, unstable: np.ndarray) -> tuple[Influence, ...]:

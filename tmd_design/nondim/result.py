@@ -2,19 +2,13 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .pi_groups import PiGroups
-
-
-def _f(x) -> float | None:
-    """JSON-safe float (None for NaN/inf)."""
-    x = float(x)
-    return x if math.isfinite(x) else None
+from ..jsonsafe import json_float as _f
 
 
 def _list(a) -> list:

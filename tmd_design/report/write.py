@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import json
-import math
 import shutil
 from pathlib import Path
 
 import numpy as np
 
+from ..jsonsafe import json_safe as _clean
 from ..pipeline import ProblemResult
 from .html import to_html
 from .output import atomic_directory
@@ -17,24 +17,6 @@ from .verdict import verdict, verdict_markdown
 
 SCHEMA_VERSION = 1
 FIG_DIR = "figures"
-
-
-def _clean(obj):
-    """JSON-safe: numpy to Python, non-finite floats to None (JSON has no NaN)."""
-    if isinstance(obj, dict):
-        return {str(k): _clean(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_clean(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _clean(obj.tolist())
-    if isinstance(obj, (np.floating, float)):
-        f = float(obj)
-        return f if math.isfinite(f) else None
-    if isinstance(obj, np.integer):
-        return int(obj)
-    if isinstance(obj, np.bool_):
-        return bool(obj)
-    return obj
 
 
 def summary(result: ProblemResult) -> dict:

@@ -12,10 +12,7 @@ import numpy as np
 
 from .envelope import Envelope, envelope
 from .integrate import Trajectory
-
-
-def _f(x) -> float | None:
-    return None if x is None or not np.isfinite(x) else float(x)
+from ..jsonsafe import json_float as _f
 
 
 @dataclass(frozen=True)
