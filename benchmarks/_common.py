@@ -9,7 +9,6 @@ import json
 import os
 import pathlib
 import platform
-import statistics
 import time
 from collections.abc import Callable
 from typing import Any

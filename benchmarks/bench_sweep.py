@@ -20,11 +20,10 @@ The per-point loop is timed on a subset and extrapolated (stated in the output).
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
 
-from _common import CALIBRATED, HERE, machine, spread, timed, versions, write_json
+from _common import CALIBRATED, HERE, machine, timed, versions, write_json
 from tmd_design.build import attach
 from tmd_design.models import friction_oscillator
 from tmd_design.spec.model import TMDSpec

@@ -94,7 +94,6 @@ def sec_design_baselines(d: dict) -> tuple[str, list[str]]:
                  "delta worst = method's verified worst case minus the designer's (positive: designer better).")
     lines.append(f"PyGRANSO: {'available' if d['pygranso']['available'] else 'NOT available'} ({d['pygranso']['note']}).")
     for obj, rows in d["objectives"].items():
-        des = rows["designer"]
         body = []
         for name, r in rows.items():
             if "error" in r:
@@ -113,7 +112,6 @@ def sec_design_baselines(d: dict) -> tuple[str, list[str]]:
             ["method", "time [s]", "ratio", "verified worst [1/s]", "delta worst [1/s]", "mass ratio",
              f"meets -{s['margin_per_s']} 1/s", "note"], body))
         # headlines
-        tg = {k: r for k, r in rows.items() if k.startswith("grid_") and "error" not in r}
         for k, r in rows.items():
             if k == "designer" or "error" in r:
                 continue
@@ -128,7 +126,6 @@ def sec_design_baselines(d: dict) -> tuple[str, list[str]]:
             head.append(f"`{obj}` vs {k}: time ratio {r['time_ratio_vs_designer']:.2f}, {q}"
                         + ("" if (ahead_t or ahead_q) else " -- designer NOT ahead")
                         + ("" if ahead_t else " (baseline faster)") + ("" if ahead_q else " (same or better answer)"))
-        del tg, des
     return "\n\n".join(lines), head
 
 

@@ -134,6 +134,7 @@ def test_partner_mode_target_is_not_dominant():
     r = calibrate(friction_oscillator(), _spec(target={"frequency_hz": F_T, "growth_rate_per_s": -D_MODAL - SIGMA_T}), QUIET)
     assert r.status == "not_dominant" and r.calibrated_nominal is None
     assert any(s.dominant_eigenvalue.real == pytest.approx(SIGMA_T, rel=1e-6) for s in r.solutions)
+    assert r.uniqueness.startswith("One point") and "not_dominant" in r.uniqueness  # not "No solution"
 
 
 def _branch_reference(mu: float, r0: float, s0: float) -> tuple[float, float]:

@@ -16,8 +16,8 @@ from typing import Any
 
 from .pipeline import ProblemResult, run
 from .progress import RunOptions
-from .spec.loader import Located, ProblemError, load_located, validate_located
-from .spec.problem import Problem, physics_errors, reference_errors
+from .spec.loader import Located, load_located
+from .spec.problem import Problem, checked_problem
 
 
 @dataclass(frozen=True)
@@ -33,11 +33,7 @@ class ProblemFile:
 
 
 def _checked(located: Located) -> ProblemFile:
-    problem = validate_located(Problem, located)
-    errors = physics_errors(problem) + reference_errors(problem)
-    if errors:
-        raise ProblemError("\n".join(f"{located.where(p)}: {m}" for p, m in errors))
-    return ProblemFile(problem, located)
+    return ProblemFile(checked_problem(located), located)
 
 
 def load(path: str | Path) -> ProblemFile:

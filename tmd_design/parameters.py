@@ -51,16 +51,6 @@ class ParameterSpace:
             hint = f"; did you mean '{close[0]}'?" if close else ""
             raise KeyError(f"unknown parameter '{name}'{hint} Known: {', '.join(self.names)}")
 
-    def tmd_nominal_ratios(self, values: Mapping[str, float] | None = None) -> dict[str, dict[str, float]]:
-        """Ratios of each TMD at the nominal point (with SI ``values`` overriding)."""
-        base = dict(self.model.nominal)
-        base.update(values or {})
-        out = {}
-        for t in self.tmds:
-            m, k, d = (base[n] for n in tmd_parameter_names(t.name))
-            out[t.name] = dict(zip(RATIOS, tmd_ratios(m, k, d, t.host_mass_kg, t.omega_ref_rad_per_s)))
-        return out
-
     def batch(
         self,
         columns: Mapping[str, np.ndarray | float] | None = None,

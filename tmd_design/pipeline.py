@@ -36,7 +36,7 @@ class ProblemResult:
     source: str
     space: ParameterSpace = field(repr=False)
     studies: tuple[Any, ...] = ()
-    sections: tuple[tuple[str, str, Any], ...] = ()  # (summary key, report heading, result)
+    sections: tuple[tuple[str, str, Section], ...] = ()  # (summary key, report heading, result)
     status: str = "ok"
     messages: tuple[str, ...] = ()
     timings_s: dict = field(default_factory=dict)

@@ -17,8 +17,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from types import MappingProxyType
 
-from .models import SymbolicModel, friction_oscillator
-
 HIGH_EDGE: Mapping[str, float] = MappingProxyType({
     "m_kg": 1.0,
     "kx_N_per_m": 1431695.0631046663,
@@ -43,9 +41,3 @@ LOW_EDGE: Mapping[str, float] = MappingProxyType({
 
 TARGET_FREQUENCY_HZ = 260.0
 TARGET_GROWTH_RATE_PER_S = 12.8
-
-
-def brake_moan_host(edge: str = "high") -> SymbolicModel:
-    """The calibrated host on the ``"high"`` or ``"low"`` k_y edge of the instability window."""
-    values = {"high": HIGH_EDGE, "low": LOW_EDGE}[edge]
-    return friction_oscillator(dict(values))

@@ -78,24 +78,6 @@ class Modes:
         """Index of the mode with the largest growth rate."""
         return int(np.argmax(self.growth_rate))
 
-    def as_rows(self) -> list[dict[str, float]]:
-        return [
-            {
-                "frequency_hz": float(f),
-                "omega_rad_per_s": float(w),
-                "growth_rate": float(g),
-                "damping_ratio_classical": float(zc),
-                "damping_ratio_squeal": float(zs),
-            }
-            for f, w, g, zc, zs in zip(
-                self.frequency_hz,
-                self.omega_rad_per_s,
-                self.growth_rate,
-                self.damping_ratio_classical,
-                self.damping_ratio_squeal,
-            )
-        ]
-
 
 def modes(A: np.ndarray) -> Modes:
     """Modes of one state matrix: keep Im >= 0 (one of each conjugate pair), sort by frequency."""

@@ -396,6 +396,11 @@ def _uniqueness(solutions: list[CalibrationSolution], records: tuple[StartRecord
             f"{len(solutions)} distinct solutions found from {n} starts ({hit} converged); "
             f"{len(ok)} meet the target as the dominant eigenvalue. They are listed side by side."
         )
+    if solutions:  # one point, and it fails the LAPACK check (not dominant, or target missed)
+        return (
+            f"One point from {n} starts ({hit} converged), status {solutions[0].status}: it does not meet the "
+            "target as the dominant eigenvalue."
+        )
     return f"No solution from {n} starts."
 
 

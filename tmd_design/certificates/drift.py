@@ -125,6 +125,7 @@ class DriftFamily:
         """Nondimensional state matrices Ah(r), shape (N, 2n, 2n)."""
         Dh, Kh = self.scaled_matrices(r)
         N, n = Dh.shape[0], self.n_dof
+        # the mass factor made M = I: no solve (models.state_matrix would do two per point)
         A = np.zeros((N, 2 * n, 2 * n))
         A[:, :n, n:] = np.eye(n)
         A[:, n:, :n] = -Kh

@@ -84,9 +84,6 @@ class SymbolicModel:
                 f"known: {', '.join(self.parameter_names)}"
             ) from None
 
-    def symbol(self, parameter: str) -> ca.SX:
-        return self.p[self.index(parameter)]
-
     @cached_property
     def matrices_function(self) -> ca.Function:
         """``casadi.Function`` p -> (M, D, K)."""

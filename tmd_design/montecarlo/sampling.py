@@ -32,12 +32,6 @@ class Samples:
     values: np.ndarray = field(repr=False)
     relative: tuple[bool, ...]
 
-    def __len__(self) -> int:
-        return self.values.shape[0]
-
-    def column(self, name: str) -> np.ndarray:
-        return self.values[:, self.names.index(name)]
-
 
 def lognormal_log_parameters(mean: float, std: float) -> tuple[float, float]:
     """(m, s) of log X for a lognormal X with the given mean and standard deviation."""

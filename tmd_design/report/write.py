@@ -104,8 +104,9 @@ def markdown(result: ProblemResult, fig_dir: Path, summary_data: dict | None = N
     for _, heading, section in late:
         parts += [_section_md(heading, section.report_markdown(fig_dir, FIG_DIR)), ""]
     parts += ["## Appendix: provenance", "", f"- source: `{result.source}`"]
-    parts += [f"- {k}: {v}" for k, v in versions().items()]
-    rev = git_revision(Path(__file__).parent)
+    known = summary_data or {}  # the summary already ran the version and git queries
+    parts += [f"- {k}: {v}" for k, v in (known.get("versions") or versions()).items()]
+    rev = known["git_revision"] if "git_revision" in known else git_revision(Path(__file__).parent)
     parts += [f"- git revision: {rev or 'n/a'}", ""]
     parts += ["Timings [s]:", "", *[f"- {k}: {v:.3f}" for k, v in result.timings_s.items()], ""]
     return "\n".join(parts)

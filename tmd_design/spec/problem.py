@@ -7,7 +7,7 @@ from pathlib import Path
 from pydantic import Field
 
 from .base import Strict
-from .loader import Located, ProblemError, load_located, validate_located
+from .loader import Located, ProblemError, _dotted, load_located, validate_located
 from .calibration import CalibrationSpec
 from .certificates import CertificatesSpec
 from .identify import SignalSource
@@ -103,18 +103,16 @@ def reference_errors(problem: Problem) -> list[tuple[tuple, str]]:
     return out
 
 
-def load_problem(path: Path | str) -> tuple[Problem, Located]:
-    """Load, validate and cross-check a problem file; raise :class:`ProblemError` on any defect."""
-    located = load_located(path)
+def checked_problem(located: Located) -> Problem:
+    """Validate and cross-check located data; raise :class:`ProblemError` on any defect."""
     problem = validate_located(Problem, located)
     errors = physics_errors(problem) + reference_errors(problem)
     if errors:
         raise ProblemError("\n".join(f"{located.where(p)}: {_dotted(p)}: {m}" for p, m in errors))
-    return problem, located
+    return problem
 
 
-def _dotted(path: tuple) -> str:
-    out = ""
-    for p in path:
-        out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
-    return out
+def load_problem(path: Path | str) -> tuple[Problem, Located]:
+    """Load, validate and cross-check a problem file; raise :class:`ProblemError` on any defect."""
+    located = load_located(path)
+    return checked_problem(located), located

@@ -13,7 +13,7 @@ from .integrate import (
     simulate,
 )
 from .nonlinear import GeometricOscillator, simulate_geometric
-from .result import RunResult, TimeDomainStudy, analyse, summary_time_domain
+from .result import RunResult, TimeDomainStudy, analyse
 from .scenarios import (
     PRESETS,
     ParameterVariation,
@@ -71,5 +71,4 @@ __all__ = [
     "seed_tmd_design",
     "simulate",
     "simulate_geometric",
-    "summary_time_domain",
 ]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import pathlib
 import re
 from collections.abc import Mapping
@@ -93,13 +92,11 @@ def analyse(
 ) -> RunResult:
     """Envelope analysis of a trajectory (dominant DOF by peak displacement)."""
     envs = {
-        d: envelope(trajectory.t_s, np.abs(trajectory.q[:, i]), window_s)
+        d: envelope(trajectory.t_s, np.abs(trajectory.q[:, i]), window_s, amplitude0=trajectory.amplitude0)
         for i, d in enumerate(trajectory.dof_names)
     }
     dom = max(envs, key=lambda d: float(np.max(np.abs(trajectory.dof(d)))))
     env = envs[dom]
-    env = Envelope(env.peak_t_s, env.peak_amplitude, env.window_start_s, env.window_end_s,
-                   env.window_growth_rate, env.growth_rate, trajectory.amplitude0)
     return RunResult(
         scenario=scenario,
         design=design,
@@ -179,12 +176,3 @@ class TimeDomainStudy:
         if self.findings:
             lines += ["**Findings**", ""] + [f"- {f}" for f in self.findings] + [""]
         return "\n".join(lines)
-
-
-def summary_time_domain(studies: list[TimeDomainStudy]) -> dict:
-    """The ``time_domain`` summary block: per study, scenario and design."""
-    return {s.name: s.to_summary() for s in studies}
-
-
-def rate_text(x: float) -> str:
-    return "n/a" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:.4g} 1/s"
