@@ -29,6 +29,7 @@ from .context import (
     ClaimContext,
     divergence_time_at_constant_rate,
     stable_from,
+    tmd_space,
 )
 
 Verdict = Literal["yes", "no", "partly", "depends"]
@@ -483,7 +484,8 @@ def claim_pi2(ctx: ClaimContext) -> tuple[Claim, ...]:
     formula = float(seed_pi2(h["Kx"], h["Ks"], h["alpha_deg"], h["Ky"], g.KN))
     contact = nondimensionalise({**ctx.base.nominal, "kn_N_per_m": 10.0}, "contact")
     gc = pi_groups(contact)
-    fc = float(seed_pi2(contact.host["Kx"], contact.host["Ks"], 45.0, 1.0, contact.host["KN"]))
+    fc = float(seed_pi2(contact.host["Kx"], contact.host["Ks"], contact.host["alpha_deg"], contact.host["Ky"],
+                        contact.host["KN"]))
     return (Claim("Key Dimensionless Groups", "Pi2 = sqrt((Kx + Ks cos^2 a)/(1 + Ks sin^2 a + KN)) for any angle",
                   "formula", f"springs model: w1/w2 = {g.pi2:.4f}, formula with KN = {g.KN:g} gives {formula:.4f}; "
                   f"contact model (kn = 10 N/m): {gc.pi2:.4f} vs formula {fc:.4f}", "depends",
@@ -514,7 +516,9 @@ def claim_nondim_design_map(ctx: ClaimContext) -> tuple[Claim, ...]:
         dm = design_map(nd, (0.01, 0.15), (0.01, 0.30), 15, ctx.options)
         dim = ctx.tmd_map(k)
         # Compare the signs on the same (m_R, zeta) points (dimensional map rows at the nondim grid).
-        S = np.array([[ctx.tmd_growth_rate(k, float(m), float(z)) for m in dm.mass_ratio] for z in dm.damping_ratio])
+        Mg, Zg = np.meshgrid(dm.mass_ratio, dm.damping_ratio)
+        S = spectral_abscissa(tmd_space(h).state_matrices(
+            {"tmd1_mass_ratio": Mg.ravel(), "tmd1_damping_ratio": Zg.ravel()})).reshape(Mg.shape)
         err = float(np.max(np.abs(nd.omega0_rad_per_s * dm.growth_rate - S)) / np.max(np.abs(S)))
         out.append(Claim("Nondimensional TMD Design Space", "the nondimensional TMD map is consistent with the "
                          "dimensional one (same stable design region)", "consistent",

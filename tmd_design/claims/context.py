@@ -189,9 +189,17 @@ class ClaimContext:
         return {k: run_map(tmd_space(self.host(k)), spec, self.options) for k in ("main", "variant")}
 
     def mass_ratio_sweep(self, key: str, damping_ratio: float) -> SweepResult:
-        """Growth rate over the TMD mass ratio in [0.001, 0.15] at a fixed TMD damping ratio."""
-        return sweep(tmd_space(self.host(key)), "mass_ratio", "tmd1_mass_ratio", 0.001, 0.15, 150,
-                     {"tmd1_damping_ratio": damping_ratio})
+        """Growth rate over the TMD mass ratio in [0.001, 0.15] at a fixed TMD damping ratio (computed
+        once per (model, damping ratio): several claims read the same sweeps)."""
+        k = (key, float(damping_ratio))
+        if k not in self._mass_sweeps:
+            self._mass_sweeps[k] = sweep(tmd_space(self.host(key)), "mass_ratio", "tmd1_mass_ratio", 0.001, 0.15,
+                                         150, {"tmd1_damping_ratio": damping_ratio})
+        return self._mass_sweeps[k]
+
+    @cached_property
+    def _mass_sweeps(self) -> dict[tuple[str, float], SweepResult]:
+        return {}
 
     def tmd_growth_rate(self, key: str, mass_ratio: float, damping_ratio: float) -> float:
         return growth_rate(tmd_space(self.host(key)),

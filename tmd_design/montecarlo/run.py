@@ -11,7 +11,7 @@ from ..executors import Executor, ProcessExecutor, SerialExecutor, make_executor
 from ..models import tmd_parameter_names, tmd_ratios
 from ..parameters import DRIFT, RATIOS, ParameterSpace
 from ..progress import RunOptions, status
-from ..recipe import recipe_from_space
+from ..recipe import cached_space, recipe_from_space
 from ..spec.montecarlo import MonteCarloSpec
 from ..stability import neutral_tolerance, spectral_abscissa
 from .result import DesignOutcome, MonteCarloResult
@@ -49,7 +49,7 @@ def _check_recipe(space: ParameterSpace, recipe) -> None:
     """The rebuilt model must reproduce the original at the nominal point (guards the recipe)."""
     P = space.batch()
     A0 = space.model.state_matrices(P)
-    A1 = recipe.build().model.state_matrices(P)
+    A1 = cached_space(recipe).model.state_matrices(P)  # also warms the serial path's cache
     if not np.allclose(A0, A1, rtol=1e-12, atol=0.0):
         raise ValueError(f"the recipe of model {space.model.name!r} does not reproduce it")
 

@@ -31,11 +31,12 @@ from .result import CollapseCase, CollapseCheck, DesignMap, MarkedPoint, PiMap
 from .scales import NondimensionalProblem, NondimTMD
 
 
-def _slice_state_matrices(problem: NondimensionalProblem, pi1, pi2) -> np.ndarray:
-    """State matrices along the (Pi1, Pi2) slice: only K[0,0] (via Kx) and K[0,1] (via mu) move."""
+def _slice_state_matrices(problem: NondimensionalProblem, pi1, pi2, base: tuple | None = None) -> np.ndarray:
+    """State matrices along the (Pi1, Pi2) slice: only K[0,0] (via Kx) and K[0,1] (via mu) move.
+
+    ``base``: the problem's (Pi groups, M, D, K), when a caller evaluates many slice points."""
     pi1, pi2 = np.broadcast_arrays(np.asarray(pi1, float), np.asarray(pi2, float))
-    g = pi_groups(problem)
-    M, D, K = problem.matrices()
+    g, M, D, K = (pi_groups(problem), *problem.matrices()) if base is None else base
     shape = pi1.shape
     Kb = np.broadcast_to(K, shape + K.shape).copy()
     Kb[..., 0, 0] = K[0, 0] - g.K11 + pi2**2 * g.K22
@@ -51,12 +52,13 @@ def slice_growth_rate(problem: NondimensionalProblem, pi1, pi2) -> np.ndarray:
 
 def _onsets_along_pi1(problem: NondimensionalProblem, pi2: float, grid: np.ndarray) -> list[float]:
     """All stability changes along Pi1 at fixed Pi2 (grid bracket + brentq)."""
-    A = _slice_state_matrices(problem, grid, np.full_like(grid, pi2))
+    base = (pi_groups(problem), *problem.matrices())  # fixed along the slice: once, not per brentq step
+    A = _slice_state_matrices(problem, grid, np.full_like(grid, pi2), base)
     sigma, tol = abscissa_and_tolerance(A)
     tol = float(np.max(tol))
 
     def f(x: float) -> float:
-        return float(slice_growth_rate(problem, x, pi2))
+        return float(np.linalg.eigvals(_slice_state_matrices(problem, x, pi2, base)).real.max(axis=-1))
 
     crit, _ = critical_values(grid, sigma, f, tol)
     return crit

@@ -22,7 +22,7 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
-from ..models import SymbolicModel, TMDAttachment, state_matrix
+from ..models import SymbolicModel, TMDAttachment, state_matrix, tmd_ratios, tmd_si
 from ..models.friction_2dof import NORMAL_FORCE_MODELS
 
 #: Host groups of the nondimensional model, in parameter-vector order (KN only for "contact").
@@ -288,12 +288,9 @@ def nondimensionalise(
     }
     if family == "contact":
         host["KN"] = v["kn_N_per_m"] / ky_ref
-    nd = []
-    for t in tmds:
-        omega_t = np.sqrt(t.k_N_per_m / t.m_kg)
-        nd.append(NondimTMD(t.name, t.dof, t.m_kg / sc.m_kg, float(omega_t / w0),
-                            float(t.d_N_s_per_m / (2.0 * t.m_kg * omega_t))))
-    return NondimensionalProblem(family, sc, host, tuple(nd))
+    nd = tuple(NondimTMD(t.name, t.dof, *map(float, tmd_ratios(t.m_kg, t.k_N_per_m, t.d_N_s_per_m, sc.m_kg, w0)))
+               for t in tmds)
+    return NondimensionalProblem(family, sc, host, nd)
 
 
 def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], list[TMDAttachment]]:
@@ -312,11 +309,8 @@ def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], li
     }
     if problem.family == "contact":
         values["kn_N_per_m"] = h["KN"] * ky
-    tmds = []
-    for t in problem.tmds:
-        m = t.mass_ratio * sc.m_kg
-        omega = t.tuning_ratio * w0
-        tmds.append(TMDAttachment(t.name, t.dof, m, m * omega**2, 2.0 * t.damping_ratio * m * omega))
+    tmds = [TMDAttachment(t.name, t.dof, *tmd_si(t.mass_ratio, t.tuning_ratio, t.damping_ratio, sc.m_kg, w0))
+            for t in problem.tmds]
     return values, tmds
 
 
