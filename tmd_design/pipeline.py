@@ -319,10 +319,8 @@ def _branches(problem: Problem, host, cal, section, options: RunOptions):
 def _designs_from(section, host, problem: Problem) -> dict:
     """Named SI designs for later stages: ``optimised`` (first objective), every objective by its
     name, and ``seed_tmd`` (5 % mass, tuning ratio 1, 10 % damping at the reference frequency)."""
-    import math
-
-    from .models import TMDAttachment, host_mass, tmd_si
-    from .timedomain.study import Design
+    from .models import TMDAttachment
+    from .timedomain.study import Design, seed_tmd_design
 
     def design(name, variables):
         return Design(name, tuple(TMDAttachment(v["name"], v["dof"], v["m_kg"], v["k_N_per_m"], v["d_N_s_per_m"])
@@ -331,10 +329,8 @@ def _designs_from(section, host, problem: Problem) -> dict:
     out = {"optimised": design("optimised", section.primary.variables)}
     for res in section.results:
         out[res.objective] = design(res.objective, res.variables)
-    dof = problem.design.tmds[0].dof
-    w = 2 * math.pi * problem.design.reference_frequency_hz
-    m, k, d = tmd_si(0.05, 1.0, 0.10, host_mass(host, dof), w)
-    out["seed_tmd"] = Design("seed_tmd", (TMDAttachment(problem.design.tmds[0].name, dof, m, k, d),))
+    tmd = problem.design.tmds[0]
+    out["seed_tmd"] = seed_tmd_design(host, problem.design.reference_frequency_hz, tmd.dof, tmd_name=tmd.name)
     return out
 
 

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .models import SEED_TMD_RATIOS
+
 
 @dataclass(frozen=True)
 class DesignSection:
@@ -41,7 +43,8 @@ class DesignSection:
             parts.append(
                 f"### At equal mass: optimised against the seed's TMD ({100 * s['mass_ratio']:.3g} % mass)\n\n"
                 "| design | tuning ratio | damping ratio | f [Hz] | verified worst case [1/s] |\n|---|---|---|---|---|\n"
-                f"| seed TMD | 1.0000 | 0.1000 | - | {s['seed_tmd_worst_case_growth_rate']:+.4g} |\n"
+                f"| seed TMD | {SEED_TMD_RATIOS[1]:.4f} | {SEED_TMD_RATIOS[2]:.4f} | - | "
+                f"{s['seed_tmd_worst_case_growth_rate']:+.4g} |\n"
                 f"| optimised (tuning, damping free) | {v['tuning_ratio']:.4f} | {v['damping_ratio']:.4f} | "
                 f"{v['frequency_hz']:.2f} | {self.equal_mass.worst_case_growth_rate:+.4g} |\n\n"
                 f"At the same mass the optimised TMD lowers the worst-case growth rate by "

@@ -24,7 +24,7 @@ import numpy as np
 from ..build import attach
 from ..calibration import CalibrationResult, calibrate
 from ..floquet import FloquetResult, floquet
-from ..models import SymbolicModel, friction_oscillator, with_tmds
+from ..models import SEED_TMD_RATIOS, SymbolicModel, friction_oscillator, with_tmds
 from ..parameters import ParameterSpace
 from ..progress import RunOptions
 from ..spec.calibration import CalibrationSpec
@@ -39,8 +39,7 @@ from ..reference_hosts import LOW_EDGE
 
 TARGET_FREQUENCY_HZ = 260.0
 TARGET_GROWTH_RATE = 12.8
-SEED_MASS_RATIO = 0.05
-SEED_DAMPING_RATIO = 0.10
+SEED_MASS_RATIO, _, SEED_DAMPING_RATIO = SEED_TMD_RATIOS
 
 MODEL_LABELS = {
     "base": "seed base model (m=1, kx=11, ky=20, k=10 N/m, undamped)",

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.optimize import differential_evolution
 
-from ..models import SymbolicModel
+from ..models import SEED_TMD_RATIOS, SymbolicModel
 from .result import BaselineResult
 from .scenarios import ScenarioSet, UncertainAxis, scenario_product, tolerance_corners
 from .space import DesignSpace, TMDBounds
@@ -78,8 +78,8 @@ def fixed_tmd(
 
 
 def seed_tmd(host, space, axes, tolerances, counts) -> BaselineResult:
-    return fixed_tmd("seed_tmd", host, space, (0.05, 1.0, 0.10), axes, tolerances, counts,
-                     {"mass_ratio": 0.05, "tuning_ratio": 1.0, "damping_ratio": 0.10})
+    return fixed_tmd("seed_tmd", host, space, SEED_TMD_RATIOS, axes, tolerances, counts,
+                     dict(zip(("mass_ratio", "tuning_ratio", "damping_ratio"), SEED_TMD_RATIOS)))
 
 
 def den_hartog_ratios(mass_ratio: float) -> tuple[float, float, float]:

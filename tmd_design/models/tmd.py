@@ -31,6 +31,11 @@ class TMDAttachment:
     d_N_s_per_m: float
 
 
+# The seed's recommended TMD: (mass ratio, tuning ratio, damping ratio) = 5 %, tuned to the
+# reference frequency, 10 % damping.
+SEED_TMD_RATIOS = (0.05, 1.0, 0.10)
+
+
 def tmd_si(mass_ratio, tuning_ratio, damping_ratio, host_mass_kg, omega_ref_rad_per_s):
     """(m [kg], k [N/m], d [N s/m]) from ratios; accepts floats or CasADi expressions."""
     m = mass_ratio * host_mass_kg

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..floquet import floquet
-from ..models import SymbolicModel, TMDAttachment, friction_oscillator, host_mass, tmd_si, with_tmds
+from ..models import SEED_TMD_RATIOS, SymbolicModel, TMDAttachment, friction_oscillator, host_mass, tmd_si, with_tmds
 from ..progress import RunOptions, progress
 from ..stability import modes, spectral_abscissa
 from .integrate import IntegratorOptions, simulate
@@ -42,11 +42,12 @@ class Design:
 
 def seed_tmd_design(
     host: SymbolicModel, frequency_hz: float = 260.0, dof: str = "y", name: str = "seed_tmd",
-    mass_ratio: float = 0.05, tuning_ratio: float = 1.0, damping_ratio: float = 0.10,
+    mass_ratio: float = SEED_TMD_RATIOS[0], tuning_ratio: float = SEED_TMD_RATIOS[1],
+    damping_ratio: float = SEED_TMD_RATIOS[2], tmd_name: str = "tmd1",
 ) -> Design:
     """The seed's TMD: 5 % mass ratio, 10 % damping ratio, tuned to the 260 Hz moan, on y."""
     m, k, d = tmd_si(mass_ratio, tuning_ratio, damping_ratio, host_mass(host, dof), 2 * math.pi * frequency_hz)
-    return Design(name, (TMDAttachment("tmd1", dof, m, k, d),))
+    return Design(name, (TMDAttachment(tmd_name, dof, m, k, d),))
 
 
 def run_designs(
