@@ -191,7 +191,8 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
     if problem.certificates is not None and problem.certificates.enabled and not stop:
         r.step("certificates", "Stability certificates", _certificates, problem, host, space, designs, options)
     if not stop and (problem.time_domain is not None or problem.design is not None):
-        r.step("time_domain", "Time-domain verification", _time_domain, problem, host, designs, options)
+        r.step("time_domain", "Time-domain verification", _time_domain, problem, host, space.drift_target, designs,
+               options)
     if problem.floquet and not stop:
         r.step("floquet", "Periodic drift: Floquet analysis", _floquet, problem, host, designs, options)
 
@@ -358,7 +359,7 @@ def _named_designs(space: ParameterSpace) -> dict:
     return {"model_tmds": Design("model_tmds", tuple(tmds))} if tmds else {}
 
 
-def _time_domain(problem: Problem, host, designs: dict, options: RunOptions):
+def _time_domain(problem: Problem, host, drift_target: str, designs: dict, options: RunOptions):
     """The problem's runs; with a design and no runs of its own, the seed's three drift scenarios
     for no TMD, the seed's TMD and the optimised design."""
     from .timedomain.study import Design, run_spec, seed_robustness_study
@@ -366,14 +367,10 @@ def _time_domain(problem: Problem, host, designs: dict, options: RunOptions):
     try:
         if problem.time_domain is None:
             chosen = [Design("no_tmd")] + [designs[n] for n in ("seed_tmd", "optimised") if n in designs]
-            return seed_robustness_study(host, chosen, space_drift_parameter(host), options)
+            return seed_robustness_study(host, chosen, drift_target, options)
         return run_spec(problem.time_domain, host, designs, options)
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"time_domain: {exc.args[0] if exc.args else exc}") from None
-
-
-def space_drift_parameter(host) -> str:
-    return "ky_N_per_m" if "ky_N_per_m" in host.parameter_names else "stiffness_scale"
 
 
 def _floquet(problem: Problem, host, designs: dict, options: RunOptions):

@@ -196,13 +196,9 @@ class IdentificationSection:
 
     def report_markdown(self, fig_dir: Path, rel: str) -> str:
         parts = []
-        for i, m in enumerate(self.modes):
-            sub = Path(fig_dir)
-            text = m.report_markdown(sub, rel)
-            if i:  # one figure per signal
-                text = text.replace("identification.png", f"identification_{i}.png")
-                (sub / "identification.png").rename(sub / f"identification_{i}.png")
-            parts.append(text.replace("## Mode identified from the signal", f"### Signal `{Path(m.source).name}`"))
+        for i, m in enumerate(self.modes):  # one figure per signal
+            parts.append(m.report_markdown(fig_dir, rel, stem=f"identification_{i}" if i else "identification",
+                                           title=f"### Signal `{Path(m.source).name}`"))
         for c in self.comparisons():
             verdict = "consistent with" if c["consistent"] else "**inconsistent with**"
             parts.append(

@@ -80,19 +80,21 @@ class IdentifiedMode:
             "snr_db_estimated": float(self.snr_db),
         }
 
-    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
+    def report_markdown(self, fig_dir: pathlib.Path, rel: str, stem: str = "identification",
+                        title: str = "## Mode identified from the signal") -> str:
+        """Markdown of this mode; its figure is ``fig_dir/<stem>.png``."""
         fig_dir = pathlib.Path(fig_dir)
         fig_dir.mkdir(parents=True, exist_ok=True)
         from .plots import plot_identification
 
-        plot_identification(self, fig_dir / "identification.png")
+        plot_identification(self, fig_dir / f"{stem}.png")
         ch = f", channel `{self.channel}`" if self.channel else ""
         rows = "\n".join(
             f"| {f:.3f} | {g:+.3f} | {a:.4g} |" for f, g, a in self.all_modes
         )
         verdict = "growing (unstable)" if self.growing else "no growing mode found: least-damped energetic mode"
         return (
-            "## Mode identified from the signal\n\n"
+            f"{title}\n\n"
             f"Source `{self.source}`{ch}, window {self.window[0]:.4f} to {self.window[1]:.4f} s, "
             f"sampled at {self.sample_rate_hz:.6g} Hz, analysed at {self.analysis_rate_hz:.6g} Hz "
             f"(matrix pencil, order {self.model_order}, refined by variable-projection least squares).\n\n"
@@ -105,5 +107,5 @@ class IdentifiedMode:
             f"estimated SNR {self.snr_db:.1f} dB (fitted modal power / residual power)\n\n"
             "| frequency [Hz] | growth rate [1/s] | amplitude at window start |\n|---|---|---|\n"
             f"{rows}\n\n"
-            f"![identification]({rel}/identification.png)\n"
+            f"![identification]({rel}/{stem}.png)\n"
         )
