@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Annotated
 
-from pydantic import AfterValidator, BaseModel, ConfigDict
+from pydantic import AfterValidator, BaseModel, ConfigDict, Field
 
 
 class Strict(BaseModel):
@@ -49,3 +49,9 @@ def _ordered_range(r: tuple[float, float]) -> tuple[float, float]:
 
 
 Range = Annotated[tuple[float, float], AfterValidator(_ordered_range)]
+
+
+# A name that is also a file and figure stem: letters, digits, _ and -.
+Name = Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+ParameterName = Annotated[str, Field(min_length=1)]
+Overrides = dict[str, Finite]

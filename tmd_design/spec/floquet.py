@@ -21,7 +21,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import Finite, NonNegative, Positive, Range, Strict
+from .base import Finite, Name, NonNegative, Positive, Range, Strict
 
 
 class FloquetPoint(Strict):
@@ -35,12 +35,12 @@ class FloquetAxis(Strict):
 
 
 class FloquetSpec(Strict):
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    name: Name
     parameter: Annotated[str, Field(min_length=1)] = "ky_N_per_m"
     kind: Literal["factor", "absolute"] = "factor"
     r0: Finite = 1.0
     set: dict[str, Finite] = {}
-    design: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] = "no_tmd"
+    design: Name = "no_tmd"
     point: FloquetPoint | None = None
     amplitudes: FloquetAxis | None = None
     frequencies_hz: FloquetAxis | None = None

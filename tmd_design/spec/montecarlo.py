@@ -14,10 +14,8 @@ import numpy as np
 from pydantic import Field, model_validator
 
 from .model import TMDSpec
-from .base import Finite, Positive, Strict
+from .base import Finite, Name, Overrides, ParameterName, Positive, Strict
 
-ParameterName = Annotated[str, Field(min_length=1)]
-Overrides = dict[str, Finite]
 
 
 class _Uncertain(Strict):
@@ -84,7 +82,7 @@ class MonteCarloSpec(Strict):
     """
 
     kind: Literal["monte_carlo"]
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    name: Name
     samples: Annotated[int, Field(ge=10, le=100_000_000)] = 10000
     seed: Annotated[int, Field(ge=0)] = 0
     parameters: Annotated[list[UncertainParameter], Field(min_length=1)]

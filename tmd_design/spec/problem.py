@@ -4,9 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from pydantic import Field
-
-from .base import Strict
+from .base import Name, Strict
 from .loader import Located, ProblemError, _dotted, load_located, validate_located
 from .calibration import CalibrationSpec
 from .certificates import CertificatesSpec
@@ -18,13 +16,12 @@ from .model import ModelSpec
 from .time_domain import TimeDomainSpec
 from .nondim import NondimensionalSpec
 from .studies import StudySpec
-from typing import Annotated
 
 
 class Problem(Strict):
     """A problem: one model and the studies to run on it."""
 
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")] | None = None
+    name: Name | None = None
     description: str = ""
     model: ModelSpec
     studies: list[StudySpec] = []

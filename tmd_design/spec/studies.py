@@ -6,12 +6,10 @@ from typing import Annotated, Literal
 
 from pydantic import Field
 
-from .base import Finite, Range, Strict
+from .base import Finite, Name, Overrides, ParameterName, Range, Strict
 from .model import TMDSpec
 from .montecarlo import MonteCarloSpec
 
-ParameterName = Annotated[str, Field(min_length=1)]
-Overrides = dict[str, Finite]
 
 
 class Overlay(Strict):
@@ -23,7 +21,7 @@ class Overlay(Strict):
 
 class SweepSpec(Strict):
     kind: Literal["sweep"]
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    name: Name
     parameter: ParameterName
     range: Range
     points: Annotated[int, Field(ge=3, le=200001)] = 201
@@ -44,7 +42,7 @@ class Axis(Strict):
 
 class MapSpec(Strict):
     kind: Literal["map"]
-    name: Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
+    name: Name
     x: Axis
     y: Axis
     set: Overrides = {}

@@ -24,10 +24,9 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import Finite, Positive, Strict
+from .base import Finite, Name, Positive, Strict
 from .model import TMDSpec
 
-Name = Annotated[str, Field(pattern=r"^[A-Za-z0-9_\-]+$")]
 PresetName = Literal["constant_sinusoidal", "progressive", "progressive_regressive"]
 
 
