@@ -195,11 +195,6 @@ class CalibrationProblem:
         return self._equations(a_free=True)
 
     @cached_property
-    def max_growth_constraints(self) -> ca.Function:
-        nlp = self._nlp_max_growth
-        return ca.Function("g_max", [nlp["x"], nlp["p"]], [nlp["g"]])
-
-    @cached_property
     def constraint_function(self) -> ca.Function:
         nlp = self._nlp
         return ca.Function("g", [nlp["x"], nlp["p"]], [nlp["g"]])

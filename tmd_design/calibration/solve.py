@@ -13,7 +13,7 @@ from scipy.stats import qmc
 from ..models.base import SymbolicModel, state_matrix
 from ..progress import RunOptions, progress
 from ..spec.calibration import CalibrationSpec
-from ..stability import neutral_tolerance
+from ..stability import neutral_tolerance, spectral_abscissa
 from .formulation import (
     SUCCESS_STATUSES,
     CalibrationProblem,
@@ -413,11 +413,10 @@ def best_reachable_growth_rate(problem: CalibrationProblem, n_samples: int = 64,
     the ``n_best`` most unstable of ``n_samples`` spread points, each from its dominant mode.
     """
     samples = start_points(problem, n_samples, seed)
-    abscissa = [float(np.linalg.eigvals(problem.state_matrix(z)).real.max()) for z in samples]
+    abscissa = [spectral_abscissa(problem.state_matrix(z)) for z in samples]
     starts = [samples[i] for i in np.argsort(abscissa)[::-1][:n_best]]
-    nlp = dict(problem._nlp_max_growth)
     opts = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.max_iter": 500}
-    solver = ca.nlpsol("max_growth", "ipopt", nlp, opts)
+    solver = ca.nlpsol("max_growth", "ipopt", problem._nlp_max_growth, opts)
     lbx, ubx = problem.bounds()
     lbx, ubx = np.append(lbx, -1.0), np.append(ubx, 1.0)
     best = None
@@ -430,7 +429,7 @@ def best_reachable_growth_rate(problem: CalibrationProblem, n_samples: int = 64,
         except RuntimeError:
             continue
         x = np.array(sol["x"]).ravel()
-        g = np.array(problem.max_growth_constraints(x, c)).ravel()
+        g = np.array(sol["g"]).ravel()
         if np.max(np.abs(g)) <= FEASIBILITY_TOL:
             growth = float(x[-1] * problem.omega_t)
             best = growth if best is None else max(best, growth)

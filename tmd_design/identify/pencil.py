@@ -157,10 +157,8 @@ def identify_signal(
     # for a growing mode carry much of the information (20 % of the energy in the test case), so
     # refining on the decimated samples costs ~20 % in the growth-rate error. Very long records are
     # refined on the decimated samples to bound the cost.
-    if x.size <= MAX_REFINE_SAMPLES:
-        osc, real, cov = _refine(x, tau, osc, real)
-    else:
-        osc, real, cov = _refine(y, tau_y, osc, real)
+    on_original = x.size <= MAX_REFINE_SAMPLES
+    osc, real, cov = _refine(x, tau, osc, real) if on_original else _refine(y, tau_y, osc, real)
 
     # Amplitudes, energies and the fit on the original samples.
     B = _basis(tau, osc, real)
@@ -168,7 +166,7 @@ def identify_signal(
     fitted = B @ coef
     resid = x - fitted
     n_osc = osc.size
-    comps = [B[:, 1 + 2 * k : 3 + 2 * k] @ coef[1 + 2 * k : 3 + 2 * k] for k in range(n_osc)]
+    comps = _oscillatory_components(B, coef, n_osc)
     energy = np.array([float(c @ c) for c in comps])
     amp = np.hypot(coef[1 : 1 + 2 * n_osc : 2], coef[2 : 2 + 2 * n_osc : 2])
 
@@ -183,11 +181,11 @@ def identify_signal(
 
     # Coloured noise: scale the white-noise covariance by the residual density near f_d.
     f_d = osc[d].imag / (2 * np.pi)
-    if x.size <= MAX_REFINE_SAMPLES:
+    if on_original:
         scale = _local_noise_ratio(resid, fs, f_d)
     else:
-        y_fit = _basis(tau_y, osc, real) @ linalg.lstsq(_basis(tau_y, osc, real), y, lapack_driver="gelsy")[0]
-        scale = _local_noise_ratio(y - y_fit, fs_y, f_d)
+        By = _basis(tau_y, osc, real)
+        scale = _local_noise_ratio(y - By @ linalg.lstsq(By, y, lapack_driver="gelsy")[0], fs_y, f_d)
     var_sigma = cov[2 * d, 2 * d] * scale
     var_omega = cov[2 * d + 1, 2 * d + 1] * scale
 
@@ -316,16 +314,18 @@ def _basis(tau: np.ndarray, osc: np.ndarray, real: np.ndarray) -> np.ndarray:
     return np.column_stack(cols)
 
 
+def _oscillatory_components(B: np.ndarray, coef: np.ndarray, n_osc: int) -> list[np.ndarray]:
+    """Fitted time series of each oscillatory component (basis columns 1 + 2k, 2 + 2k)."""
+    return [B[:, 1 + 2 * k : 3 + 2 * k] @ coef[1 + 2 * k : 3 + 2 * k] for k in range(n_osc)]
+
+
 def _drop_insignificant(y: np.ndarray, tau: np.ndarray, osc: np.ndarray, real: np.ndarray):
     """Drop components whose fitted energy is not 20x the noise energy of two free amplitudes."""
     B = _basis(tau, osc, real)
     coef, *_ = linalg.lstsq(B, y, lapack_driver="gelsy")
     r = y - B @ coef
     s2 = float(r @ r) / max(y.size - B.shape[1], 1)
-    keep = []
-    for k in range(osc.size):
-        c = B[:, 1 + 2 * k : 3 + 2 * k] @ coef[1 + 2 * k : 3 + 2 * k]
-        keep.append(float(c @ c) > 20.0 * 2.0 * s2)
+    keep = [float(c @ c) > 20.0 * 2.0 * s2 for c in _oscillatory_components(B, coef, osc.size)]
     keep_r = []
     for j in range(real.size):
         c = B[:, 1 + 2 * osc.size + j] * coef[1 + 2 * osc.size + j]
