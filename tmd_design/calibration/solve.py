@@ -88,7 +88,7 @@ def calibrate(
         accepted = feasible and (o.ipopt_status in SUCCESS_STATUSES or not problem.regularised)
         if accepted:
             candidates.append((k, o))
-            records_outcome.append("candidate")
+            records_outcome.append("")  # the solution it joins, filled in below
         else:
             if feasible:
                 records_outcome.append("not_converged")
@@ -102,15 +102,13 @@ def calibrate(
     for members in groups:
         best = min(members, key=lambda ko: (ko[1].constraint_violation, ko[1].objective))
         solutions.append(_verify(problem, best[1], len(members), spec.verify_rtol))
-        for k, _ in members:
-            records_outcome[k] = f"solution {len(solutions) - 1}"
     # Order: verified solutions first, then by the k_y factor's position (low to high), then deviation.
     order = sorted(range(len(solutions)), key=lambda i: (solutions[i].status != STATUS_OK, _shape_key(solutions[i])))
-    remap = {old: new for new, old in enumerate(order)}
+    rank = {old: new for new, old in enumerate(order)}
     solutions = [solutions[i] for i in order]
-    records_outcome = [
-        f"solution {remap[int(r.split()[1])]}" if r.startswith("solution") else r for r in records_outcome
-    ]
+    for g, members in enumerate(groups):
+        for k, _ in members:
+            records_outcome[k] = f"solution {rank[g]}"
     records = tuple(
         StartRecord(
             start=problem.free_values(o.z_start),
