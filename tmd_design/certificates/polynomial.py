@@ -113,11 +113,15 @@ def hurwitz_matrices(a: np.ndarray, order: int | None = None) -> np.ndarray:
     a = np.asarray(a, dtype=float)
     N = a.shape[-1] - 1
     order = N if order is None else order
+    idx, valid = _hurwitz_index(N, order)
+    return np.where(valid, a[..., idx], 0.0)
+
+
+def _hurwitz_index(N: int, order: int) -> tuple[np.ndarray, np.ndarray]:
+    """Coefficient index 2 j - i + 1 of Hurwitz-matrix entry (i, j) (clipped) and where it exists."""
     i, j = np.meshgrid(np.arange(order), np.arange(order), indexing="ij")
     idx = 2 * j - i + 1
-    valid = (idx >= 0) & (idx <= N)
-    H = np.where(valid, a[..., np.clip(idx, 0, N)], 0.0)
-    return H
+    return np.clip(idx, 0, N), (idx >= 0) & (idx <= N)
 
 
 def hurwitz_minors(a: np.ndarray) -> np.ndarray:
@@ -141,9 +145,8 @@ def hurwitz_degree_bound(r_degrees: tuple[int, ...]) -> int:
     d = np.maximum.accumulate(np.maximum(np.array(r_degrees), 0))
     N = len(r_degrees) - 1
     order = N - 1
-    i, j = np.meshgrid(np.arange(order), np.arange(order), indexing="ij")
-    idx = 2 * j - i + 1
-    deg = np.where((idx >= 0) & (idx <= N), d[np.clip(idx, 0, N)], -1)
+    idx, valid = _hurwitz_index(N, order)
+    deg = np.where(valid, d[idx], -1)
     rows = int(np.maximum(deg, 0).max(axis=1).sum())
     cols = int(np.maximum(deg, 0).max(axis=0).sum())
     return min(rows, cols)
