@@ -55,8 +55,8 @@ design:
   multistart: 3
   baselines: {grid_resolution: 21, differential_evolution: true}
 certificates:
-  drift_parameter: ky_N_per_m
-  interval: [0.7, 1.3]
+  parameter: ky_drift
+  range: [0.7, 1.3]
 # Periodic drift r(t) = 1 + a sin(2 pi f t) (the seed's "constant sinusoidal oscillation") is
 # decided by Floquet multipliers: a map over amplitude and frequency for the optimised TMD (the
 # time-domain section adds the exponent at a = 0.3, f = 1 Hz for every design).

@@ -29,5 +29,5 @@ design:
     - {parameter: ky_drift, range: [0.7, 1.3], samples: 21, sampling: chebyshev}
   baselines: {grid_resolution: 11, differential_evolution: false}
 certificates:
-  interval: [0.7, 1.3]
+  range: [0.7, 1.3]
   lmi: {enabled: false}

@@ -27,8 +27,8 @@ studies:
     range: [0.0, 0.6]
     points: 100
     label: undamped
-    seed_critical_values: [0.3620]
-    seed_source: "seed, Setup of the Eigenvalue Problem"
+    quoted_critical_values: [0.3620]
+    quoted_source: "seed, Setup of the Eigenvalue Problem"
   - kind: sweep
     name: kx_at_mu_0p5
     parameter: kx_N_per_m
@@ -41,8 +41,8 @@ studies:
     range: [0.0, 30.0]
     points: 301
     set: {mu: 0.5}
-    seed_critical_values: [25.15]
-    seed_source: "seed, Analysis of Stiffness Variation (k_y threshold)"
+    quoted_critical_values: [25.15]
+    quoted_source: "seed, Analysis of Stiffness Variation (k_y threshold)"
   - kind: sweep
     name: kc_at_mu_0p5
     parameter: kc_N_per_m
@@ -58,8 +58,8 @@ studies:
     set: {dx_N_s_per_m: 0.7, dy_N_s_per_m: 0.7}
     overlays:
       - {label: undamped, set: {dx_N_s_per_m: 0.0, dy_N_s_per_m: 0.0}}
-    seed_critical_values: [0.4]
-    seed_source: "seed, Impact of Viscous Damping (symmetric, read off a plot)"
+    quoted_critical_values: [0.4]
+    quoted_source: "seed, Impact of Viscous Damping (symmetric, read off a plot)"
   - kind: sweep
     name: mu_asymmetric_damping
     parameter: mu

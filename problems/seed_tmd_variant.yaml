@@ -55,7 +55,7 @@ studies:
       TMD damping ratio lognormal (0.1, 0.02); against the bare host (no TMD).
     tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
     samples: 20000
-    seed: 1
+    random_seed: 1
     parameters:
       - {parameter: ky_drift, distribution: uniform, low: 0.7, high: 1.3}
       - {parameter: mu, distribution: normal, mean: 0.1587894052, std: 0.01}
@@ -76,7 +76,7 @@ design:
   baselines: {grid_resolution: 21, differential_evolution: true}
   equal_mass_comparison: 0.05
 certificates:
-  interval: [0.7, 1.3]
+  range: [0.7, 1.3]
 time_domain:
   designs:
     - name: seed_tmd

@@ -59,6 +59,6 @@ def save(result: ProblemResult, out_root: str | Path = "results") -> Path:
 
 def summary(result: ProblemResult) -> dict:
     """The summary.json content of a result, as a dict."""
-    from .report.write import summary as _summary
+    from .report.summary import summary as _summary
 
     return _summary(result)

@@ -1,4 +1,4 @@
-"""Turn a validated ``model`` section into a :class:`ParameterSpace` (symbolic model + references)."""
+"""Turn a validated ``model`` section into a symbolic host and its TMDs."""
 
 from __future__ import annotations
 
@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .models import TMDAttachment, friction_oscillator, host_mass, matrix_model, tmd_si, with_tmds
-from .parameters import ParameterSpace, TMDReference
+from .core import TMD
+from .models import SymbolicModel, friction_oscillator, host_mass, matrix_model
+from .parameters import ParameterSpace
 from .spec.loader import ProblemError
 from .spec.model import FrictionModelSpec, MatrixModelSpec, TMDSpec
 
@@ -28,11 +29,11 @@ def _matrix(value, label: str, base_dir: Path) -> np.ndarray:
     return arr
 
 
-def build_host(spec: FrictionModelSpec | MatrixModelSpec, base_dir: Path):
-    """The host model (no TMDs) of a model section, and the parameter its drift factor scales."""
+def build_host(spec: FrictionModelSpec | MatrixModelSpec, base_dir: Path) -> SymbolicModel:
+    """The host model (no TMDs) of a model section."""
     if isinstance(spec, FrictionModelSpec):
         values = spec.parameters.model_dump(exclude_none=True)
-        return friction_oscillator(values, spec.normal_force), "ky_N_per_m"
+        return friction_oscillator(values, spec.normal_force)
     mats = {k: _matrix(getattr(spec, k), k, base_dir) for k in ("M", "D", "K_s", "K_f")}
     shapes = {k: v.shape for k, v in mats.items()}
     if len(set(shapes.values())) != 1:
@@ -43,49 +44,35 @@ def build_host(spec: FrictionModelSpec | MatrixModelSpec, base_dir: Path):
         raise ProblemError(f"model: {exc}") from None
     if np.any(np.linalg.eigvalsh(0.5 * (mats["M"] + mats["M"].T)) <= 0):
         raise ProblemError("model.M: mass matrix must be positive definite")
-    return host, "stiffness_scale"
+    return host
 
 
-def attach(host, tmds: list[TMDSpec], drift_target: str) -> ParameterSpace:
-    """Host plus TMDs, each converted to SI with its ratio references recorded."""
-    attachments, refs = [], []
-    for t in tmds:
-        if t.dof not in host.dof_names:
-            raise ProblemError(f"model.tmds: TMD '{t.name}' on unknown DOF '{t.dof}'; host DOFs: {', '.join(host.dof_names)}")
-        m_host = host_mass(host, t.dof)
-        if t.m_kg is not None:
-            m, k, d = t.m_kg, t.k_N_per_m, t.d_N_s_per_m
-            omega_ref = float(np.sqrt(k / m)) if t.reference_frequency_hz is None else 2 * np.pi * t.reference_frequency_hz
-        else:
-            omega_ref = 2 * np.pi * t.reference_frequency_hz
-            m, k, d = tmd_si(t.mass_ratio, t.tuning_ratio, t.damping_ratio, m_host, omega_ref)
-        attachments.append(TMDAttachment(t.name, t.dof, float(m), float(k), float(d)))
-        refs.append(TMDReference(t.name, t.dof, m_host, float(omega_ref)))
+def tmd_from_spec(host: SymbolicModel, t: TMDSpec, where: str = "model.tmds") -> TMD:
+    """One TMD of the YAML (SI values or ratios) resolved against ``host``."""
+    if t.dof not in host.dof_names:
+        raise ProblemError(f"{where}: TMD '{t.name}' on unknown DOF '{t.dof}'; host DOFs: {', '.join(host.dof_names)}")
+    m_host = host_mass(host, t.dof)
+    if t.m_kg is not None:
+        f_ref = t.reference_frequency_hz
+        if f_ref is None:  # ratios of an SI TMD without a stated reference refer to its own frequency
+            f_ref = float(np.sqrt(t.k_N_per_m / t.m_kg)) / (2 * np.pi)
+        return TMD(t.name, t.dof, float(t.m_kg), float(t.k_N_per_m), float(t.d_N_s_per_m), m_host, float(f_ref))
+    return TMD.from_ratios(t.name, t.dof, t.mass_ratio, t.tuning_ratio, t.damping_ratio, m_host,
+                           float(t.reference_frequency_hz))
+
+
+def tmds_from_spec(host: SymbolicModel, tmds: list[TMDSpec] | tuple[TMDSpec, ...],
+                   where: str = "model.tmds") -> tuple[TMD, ...]:
     names = [t.name for t in tmds]
     if len(set(names)) != len(names):
-        raise ProblemError(f"model.tmds: TMD names must be unique, found {names}")
-    return ParameterSpace(with_tmds(host, attachments), tuple(refs), drift_target)
+        raise ProblemError(f"{where}: TMD names must be unique, found {names}")
+    return tuple(tmd_from_spec(host, t, where) for t in tmds)
+
+
+def attach(host: SymbolicModel, tmds: list[TMDSpec] | tuple[TMDSpec, ...], where: str = "model.tmds") -> ParameterSpace:
+    """Host plus the TMDs of a YAML list, with their ratio references."""
+    return ParameterSpace.attach(host, tmds_from_spec(host, tmds, where))
 
 
 def build_space(spec, base_dir: Path) -> ParameterSpace:
-    host, drift_target = build_host(spec, base_dir)
-    return attach(host, list(spec.tmds), drift_target)
-
-
-def tmd_attachments(space: ParameterSpace) -> list[TMDAttachment]:
-    """The TMDs of a space as SI attachments at their nominal values."""
-    from .models import tmd_parameter_names
-
-    out = []
-    for ref in space.tmds:
-        m, k, d = (space.model.nominal[n] for n in tmd_parameter_names(ref.name))
-        out.append(TMDAttachment(ref.name, ref.dof, m, k, d))
-    return out
-
-
-def host_values(space: ParameterSpace) -> dict[str, float]:
-    """Nominal SI values of the host's own parameters (TMD parameters left out)."""
-    from .models import tmd_parameter_names
-
-    tmd_names = {n for ref in space.tmds for n in tmd_parameter_names(ref.name)}
-    return {k: v for k, v in space.model.nominal.items() if k not in tmd_names}
+    return attach(build_host(spec, base_dir), list(spec.tmds))

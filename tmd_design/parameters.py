@@ -1,10 +1,10 @@
 """Named parameters a study may vary: the model's SI symbols plus derived ("virtual") ones.
 
 Virtual names, resolved to SI before evaluation:
-* ``ky_drift``: the stiffness drift factor r, applied as ky = r * ky (``stiffness_scale`` for the
-  matrix family), so k_y/k_x scales by r;
+* ``ky_drift``: the stiffness drift factor r on the model family's drift target (see
+  :mod:`tmd_design.core.drift`);
 * ``{tmd}_mass_ratio``, ``{tmd}_tuning_ratio``, ``{tmd}_damping_ratio`` of each TMD (see
-  :mod:`tmd_design.models.tmd`), the others of that TMD held at their nominal ratios.
+  :mod:`tmd_design.core.tmd`), the others of that TMD held at their nominal ratios.
 """
 
 from __future__ import annotations
@@ -15,29 +15,26 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .models import SymbolicModel, tmd_parameter_names, tmd_ratios, tmd_si
-
-DRIFT = "ky_drift"
-RATIOS = ("mass_ratio", "tuning_ratio", "damping_ratio")
-
-
-@dataclass(frozen=True)
-class TMDReference:
-    """What a TMD's ratios refer to."""
-
-    name: str
-    dof: str
-    host_mass_kg: float
-    omega_ref_rad_per_s: float
+from .core import DRIFT, RATIOS, TMD, Drift, tmd_ratios, tmd_si
+from .models import SymbolicModel, with_tmds
 
 
 @dataclass(frozen=True)
 class ParameterSpace:
-    """A model with the references needed to resolve virtual parameter names."""
+    """A model (host with its TMDs) and the TMDs' ratio references, to resolve virtual names."""
 
     model: SymbolicModel
-    tmds: tuple[TMDReference, ...] = ()
-    drift_target: str = "ky_N_per_m"
+    tmds: tuple[TMD, ...] = ()
+
+    @classmethod
+    def attach(cls, host: SymbolicModel, tmds: tuple[TMD, ...] | list[TMD] = ()) -> ParameterSpace:
+        """The host with ``tmds`` attached (their SI values become the model's nominal ones)."""
+        return cls(with_tmds(host, list(tmds)), tuple(tmds))
+
+    @property
+    def drift(self) -> Drift:
+        """What ``ky_drift`` scales."""
+        return Drift.resolve(DRIFT, self.model.drift_target)
 
     @property
     def names(self) -> tuple[str, ...]:
@@ -50,6 +47,16 @@ class ParameterSpace:
             close = difflib.get_close_matches(name, self.names, n=1, cutoff=0.6)
             hint = f"; did you mean '{close[0]}'?" if close else ""
             raise KeyError(f"unknown parameter '{name}'{hint} Known: {', '.join(self.names)}")
+
+    def nominal_tmds(self) -> tuple[TMD, ...]:
+        """The TMDs at the model's nominal values (equal to ``tmds``)."""
+        nominal = self.model.nominal
+        return tuple(t.with_si(*(nominal[n] for n in t.parameter_names)) for t in self.tmds)
+
+    def host_values(self) -> dict[str, float]:
+        """Nominal SI values of the host's own parameters (TMD parameters left out)."""
+        tmd = {n for t in self.tmds for n in t.parameter_names}
+        return {k: v for k, v in self.model.nominal.items() if k not in tmd}
 
     def batch(
         self,
@@ -69,17 +76,19 @@ class ParameterSpace:
                 if name in si:
                     si[name] = np.broadcast_to(val, (N,)).astype(float).copy()
         for t in self.tmds:
-            names = tmd_parameter_names(t.name)
+            names = t.parameter_names
             given = {r: layer[f"{t.name}_{r}"] for layer in layered for r in RATIOS if f"{t.name}_{r}" in layer}
             if not given:
                 continue
-            ratios = dict(zip(RATIOS, tmd_ratios(*(si[n] for n in names), t.host_mass_kg, t.omega_ref_rad_per_s)))
+            w = t.reference_omega_rad_per_s
+            ratios = dict(zip(RATIOS, tmd_ratios(*(si[n] for n in names), t.host_mass_kg, w)))
             ratios.update({r: np.broadcast_to(v, (N,)) for r, v in given.items()})
-            for n, v in zip(names, tmd_si(*(ratios[r] for r in RATIOS), t.host_mass_kg, t.omega_ref_rad_per_s)):
+            for n, v in zip(names, tmd_si(*(ratios[r] for r in RATIOS), t.host_mass_kg, w)):
                 si[n] = np.asarray(v, dtype=float) * np.ones(N)
         drift = [layer[DRIFT] for layer in layered if DRIFT in layer]
         if drift:
-            si[self.drift_target] = si[self.drift_target] * np.broadcast_to(drift[-1], (N,))
+            d = self.drift
+            si[d.parameter] = d.value(np.broadcast_to(drift[-1], (N,)), si[d.parameter])
         return np.column_stack([si[n] for n in self.model.parameter_names])
 
     def state_matrices(self, columns=None, overrides=None) -> np.ndarray:

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .models import SEED_TMD_RATIOS
+from .core import SEED_TMD_RATIOS
 
 
 @dataclass(frozen=True)

@@ -6,6 +6,7 @@ import time
 from collections.abc import Mapping
 from dataclasses import replace
 
+from ..core import Drift
 from ..models.base import SymbolicModel
 from ..progress import RunOptions, status
 from ..spec.certificates import CertificatesSpec
@@ -33,16 +34,17 @@ def run_certificates(
     ``spec.omega_ref_rad_per_s`` wins over ``omega_ref_rad_per_s`` (the problem's default).
     """
     w = spec.omega_ref_rad_per_s or omega_ref_rad_per_s
-    fam = drift_family(model, spec.drift_parameter, values, w)
-    status(f"certificates: frozen-time interval {spec.interval} of {spec.drift_parameter}", options)
+    drift = Drift.resolve(spec.parameter, model.drift_target)
+    fam = drift_family(model, drift.parameter, values, w)
+    status(f"certificates: frozen-time interval {spec.range} of {drift.parameter}", options)
     t0 = time.perf_counter()
     poly = drift_polynomial(fam)
-    frozen = decay_rate_bisection(prepare_interval(fam, spec.interval, poly), spec.decay_rate_rtol)
+    frozen = decay_rate_bisection(prepare_interval(fam, spec.range, poly), spec.decay_rate_rtol)
     t_cert = time.perf_counter() - t0
     t_grid = None
     if spec.grid_points:
         t0 = time.perf_counter()
-        frozen = replace(frozen, grid=grid_decay_rate(fam, spec.interval, spec.grid_points))
+        frozen = replace(frozen, grid=grid_decay_rate(fam, spec.range, spec.grid_points))
         t_grid = time.perf_counter() - t0
     widest = widest_stable_half_width(fam, spec.frozen_max_half_width, polynomial=poly)
     lmi = None
@@ -54,7 +56,7 @@ def run_certificates(
             max_half_width=spec.lmi.max_half_width,
         )
         lmi = widest_certified_interval(
-            model, spec.drift_parameter, spec.interval, values, fam.omega_ref_rad_per_s,
+            model, drift.parameter, spec.range, values, fam.omega_ref_rad_per_s,
             spec.lmi.min_decay_rate_1_per_s, settings, options,
         )
     return CertificatesResult(

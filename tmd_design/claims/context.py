@@ -24,7 +24,8 @@ import numpy as np
 from ..build import attach
 from ..calibration import CalibrationResult, calibrate
 from ..floquet import FloquetResult, floquet
-from ..models import SEED_TMD_RATIOS, SymbolicModel, friction_oscillator, with_tmds
+from ..core import SEED_TMD_RATIOS
+from ..models import SymbolicModel, friction_oscillator, with_tmds
 from ..parameters import ParameterSpace
 from ..progress import RunOptions
 from ..spec.calibration import CalibrationSpec

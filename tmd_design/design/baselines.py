@@ -18,7 +18,8 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.optimize import differential_evolution
 
-from ..models import SEED_TMD_RATIOS, SymbolicModel
+from ..core import SEED_TMD_RATIOS
+from ..models import SymbolicModel
 from .result import BaselineResult
 from .scenarios import ScenarioSet, UncertainAxis, scenario_product, tolerance_corners
 from .space import DesignSpace, TMDBounds

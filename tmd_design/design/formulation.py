@@ -37,7 +37,8 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from ..models import SymbolicModel, tmd_parameter_names, tmd_si
+from ..core import tmd_parameter_names, tmd_si
+from ..models import SymbolicModel
 from .scenarios import DESIGN_VARIABLES, ScenarioSet
 from .space import DesignSpace
 from .verify import Evaluator

@@ -7,7 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..models import SymbolicModel, TMDAttachment, host_mass, tmd_si, with_tmds
+from ..core import TMD, tmd_si
+from ..models import SymbolicModel, host_mass, with_tmds
 from .scenarios import DESIGN_VARIABLES
 
 
@@ -87,8 +88,9 @@ class DesignSpace:
             for i in range(self.n_tmd)
         ]
 
-    def attachments(self, x: np.ndarray) -> list[TMDAttachment]:
-        return [TMDAttachment(t.name, t.dof, *mkd) for t, mkd in zip(self.tmds, self.si(x))]
+    def attachments(self, x: np.ndarray) -> list[TMD]:
+        f_ref = self.omega_ref_rad_per_s / (2 * np.pi)
+        return [TMD(t.name, t.dof, *mkd, m_host, f_ref) for t, mkd, m_host in zip(self.tmds, self.si(x), self.host_mass_kg)]
 
     def model(self, host: SymbolicModel, x: np.ndarray | None = None) -> SymbolicModel:
         """Host with these TMDs (nominal values from ``x``, default the box centre)."""

@@ -8,22 +8,13 @@ import pathlib
 
 import numpy as np
 
-from ..spec.base import Positive, Strict
+from ..spec.signal import SignalSource
 from .result import SignalError
 
 TIME_COLUMN_NAMES = ("time_s", "t", "time", "t_s")
 MIN_SAMPLES = 64
 
-
-class SignalSource(Strict):
-    """YAML ``target: {signal: ..., channel: ...}``: a measured signal to identify the mode from."""
-
-    signal: str
-    channel: str | None = None
-    sample_rate_hz: Positive | None = None
-    t_start_s: float | None = None
-    t_end_s: float | None = None
-    max_frequency_hz: Positive | None = None
+__all__ = ["SignalSource", "load_signal", "uniform_sample_interval"]
 
 
 def load_signal(

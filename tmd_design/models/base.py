@@ -11,6 +11,10 @@ import casadi as ca
 import numpy as np
 
 
+# ky_drift multiplies k_y of the friction oscillator, and the structural stiffness of a matrix model.
+DRIFT_TARGETS = {"friction_2dof": "ky_N_per_m", "matrix": "stiffness_scale"}
+
+
 def state_matrix_sx(M: ca.SX, D: ca.SX, K: ca.SX) -> ca.SX:
     """First-order state matrix A = [[0, I], [-M^-1 K, -M^-1 D]] for z = [q, q']."""
     n = M.shape[0]
@@ -40,8 +44,11 @@ class SymbolicModel:
 
     Parameters
     ----------
-    name
-        Model family, e.g. ``"friction_2dof"``.
+    family
+        Model family: ``"friction_2dof"`` or ``"matrix"`` (a field, never parsed from a name).
+    variant
+        Variant within the family (``"springs"`` / ``"contact"`` normal force for the friction
+        oscillator; empty otherwise).
     dof_names
         One name per degree of freedom, in matrix order.
     parameter_names
@@ -50,9 +57,12 @@ class SymbolicModel:
         Nominal value of every parameter.
     p, M, D, K
         The symbol vector and the matrices as expressions of it.
+    tmd_names
+        Names of the TMDs attached (their DOFs are the last ``len(tmd_names)``).
     """
 
-    name: str
+    family: str
+    variant: str
     dof_names: tuple[str, ...]
     parameter_names: tuple[str, ...]
     nominal: Mapping[str, float]
@@ -61,6 +71,7 @@ class SymbolicModel:
     D: ca.SX = field(repr=False)
     K: ca.SX = field(repr=False)
     description: str = ""
+    tmd_names: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "nominal", MappingProxyType(dict(self.nominal)))
@@ -74,13 +85,28 @@ class SymbolicModel:
     def n_dof(self) -> int:
         return len(self.dof_names)
 
+    @property
+    def name(self) -> str:
+        """Display name, e.g. ``friction_2dof (springs) + 1 TMD``."""
+        base = self.family + (f" ({self.variant})" if self.variant else "")
+        return base + (f" + {len(self.tmd_names)} TMD" if self.tmd_names else "")
+
+    @property
+    def host_dof_names(self) -> tuple[str, ...]:
+        return self.dof_names[: self.n_dof - len(self.tmd_names)]
+
+    @property
+    def drift_target(self) -> str:
+        """The parameter the drift factor ``ky_drift`` scales (see :mod:`tmd_design.core.drift`)."""
+        return DRIFT_TARGETS[self.family]
+
     def index(self, parameter: str) -> int:
         """Position of ``parameter`` in ``p``; KeyError with the known names otherwise."""
         try:
             return self.parameter_names.index(parameter)
         except ValueError:
             raise KeyError(
-                f"model {self.name!r} has no parameter {parameter!r}; "
+                f"model {self.name} has no parameter {parameter!r}; "
                 f"known: {', '.join(self.parameter_names)}"
             ) from None
 

@@ -86,7 +86,8 @@ def friction_oscillator(
     M = s["m_kg"] * ca.SX.eye(2)
     D = ca.diag(ca.vertcat(s["dx_N_s_per_m"], s["dy_N_s_per_m"]))
     return SymbolicModel(
-        name=f"friction_2dof_{normal_force}",
+        family="friction_2dof",
+        variant=normal_force,
         dof_names=("x", "y"),
         parameter_names=tuple(names),
         nominal=values,

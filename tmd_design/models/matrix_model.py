@@ -38,7 +38,8 @@ def matrix_model(
     if len(dofs) != n:
         raise ValueError(f"{len(dofs)} dof_names for {n} degrees of freedom")
     return SymbolicModel(
-        name="matrix",
+        family="matrix",
+        variant="",
         dof_names=dofs,
         parameter_names=names,
         nominal={"mu": float(mu), "stiffness_scale": 1.0},

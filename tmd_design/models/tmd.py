@@ -1,70 +1,50 @@
-"""Tuned mass dampers attached to named degrees of freedom of a host model.
+"""Tuned mass dampers attached to named degrees of freedom of a host model (CasADi SX).
 
 Each TMD adds one DOF (its mass, displacement measured absolutely) joined to its host DOF by a
-spring k and a damper d. In the state of the combined model the TMD DOFs follow the host's, in the
-order given. The symbolic parameters are SI: ``{name}_m_kg``, ``{name}_k_N_per_m``,
-``{name}_d_N_s_per_m``. Ratio parameterisations convert with :func:`tmd_si` / :func:`tmd_ratios`:
-
-    mass_ratio    = m / m_host                 (m_host: host mass at the attachment DOF)
-    tuning_ratio  = sqrt(k / m) / omega_ref    (omega_ref: reference frequency, rad/s)
-    damping_ratio = d / (2 m sqrt(k / m))      (the TMD's own critical damping)
+spring k and a damper d; in the combined model the TMD DOFs follow the host's, in the order given.
+The symbolic parameters are SI (``{name}_m_kg``, ``{name}_k_N_per_m``, ``{name}_d_N_s_per_m``);
+the TMD type and its ratios are defined in :mod:`tmd_design.core.tmd`.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 
 import casadi as ca
 
+from ..core.tmd import TMD, tmd_parameter_names
 from .base import SymbolicModel
 
 
-@dataclass(frozen=True)
-class TMDAttachment:
-    """Where a TMD sits and its nominal SI values."""
+def stamp_tmd(M, D, K, j: int, r: int, m, k, d) -> None:
+    """Add a TMD (mass m at row r, spring k and damper d to host DOF j) to M, D, K in place.
 
-    name: str
-    dof: str
-    m_kg: float
-    k_N_per_m: float
-    d_N_s_per_m: float
+    Works on CasADi SX and on numpy stacks (the last two axes are the matrix axes), so the
+    symbolic model and the numeric verification share one topology.
+    """
+    def at(a: int, b: int) -> tuple:
+        return (a, b) if isinstance(M, ca.SX) else (..., a, b)
 
-
-# The seed's recommended TMD: (mass ratio, tuning ratio, damping ratio) = 5 %, tuned to the
-# reference frequency, 10 % damping.
-SEED_TMD_RATIOS = (0.05, 1.0, 0.10)
-
-
-def tmd_si(mass_ratio, tuning_ratio, damping_ratio, host_mass_kg, omega_ref_rad_per_s):
-    """(m [kg], k [N/m], d [N s/m]) from ratios; accepts floats or CasADi expressions."""
-    m = mass_ratio * host_mass_kg
-    omega = tuning_ratio * omega_ref_rad_per_s
-    return m, m * omega**2, 2.0 * damping_ratio * m * omega
+    M[at(r, r)] = m
+    for X, c in ((K, k), (D, d)):
+        X[at(j, j)] += c
+        X[at(r, r)] += c
+        X[at(j, r)] -= c
+        X[at(r, j)] -= c
 
 
-def tmd_ratios(m_kg, k_N_per_m, d_N_s_per_m, host_mass_kg, omega_ref_rad_per_s):
-    """(mass_ratio, tuning_ratio, damping_ratio) from SI values; inverse of :func:`tmd_si`."""
-    omega = (k_N_per_m / m_kg) ** 0.5
-    return m_kg / host_mass_kg, omega / omega_ref_rad_per_s, d_N_s_per_m / (2.0 * m_kg * omega)
-
-
-def tmd_parameter_names(name: str) -> tuple[str, str, str]:
-    return (f"{name}_m_kg", f"{name}_k_N_per_m", f"{name}_d_N_s_per_m")
-
-
-def with_tmds(host: SymbolicModel, tmds: Sequence[TMDAttachment]) -> SymbolicModel:
+def with_tmds(host: SymbolicModel, tmds: Sequence[TMD]) -> SymbolicModel:
     """Host model extended by one DOF per TMD; the host's parameters keep their names."""
     if not tmds:
         return host
+    if host.tmd_names:
+        raise ValueError(f"model {host.name} already carries TMDs {host.tmd_names}: attach to the bare host")
     names = [t.name for t in tmds]
     if len(set(names)) != len(names):
         raise ValueError(f"TMD names must be unique, got {names}")
     n_host, n = host.n_dof, host.n_dof + len(tmds)
     q = ca.SX.sym("q", 3 * len(tmds))
-    M = ca.SX.zeros(n, n)
-    D = ca.SX.zeros(n, n)
-    K = ca.SX.zeros(n, n)
+    M, D, K = ca.SX.zeros(n, n), ca.SX.zeros(n, n), ca.SX.zeros(n, n)
     M[:n_host, :n_host] = host.M
     D[:n_host, :n_host] = host.D
     K[:n_host, :n_host] = host.K
@@ -73,19 +53,13 @@ def with_tmds(host: SymbolicModel, tmds: Sequence[TMDAttachment]) -> SymbolicMod
     for i, t in enumerate(tmds):
         if t.dof not in host.dof_names:
             raise KeyError(f"TMD {t.name!r}: host has no DOF {t.dof!r}; DOFs: {', '.join(host.dof_names)}")
-        j, r = host.dof_names.index(t.dof), n_host + i
-        m, k, d = q[3 * i], q[3 * i + 1], q[3 * i + 2]
-        M[r, r] = m
-        for X, c in ((K, k), (D, d)):
-            X[j, j] += c
-            X[r, r] += c
-            X[j, r] -= c
-            X[r, j] -= c
+        stamp_tmd(M, D, K, host.dof_names.index(t.dof), n_host + i, q[3 * i], q[3 * i + 1], q[3 * i + 2])
         pn = tmd_parameter_names(t.name)
         extra_names.extend(pn)
-        nominal.update(zip(pn, (t.m_kg, t.k_N_per_m, t.d_N_s_per_m)))
+        nominal.update(zip(pn, t.si))
     return SymbolicModel(
-        name=f"{host.name}+{len(tmds)}tmd",
+        family=host.family,
+        variant=host.variant,
         dof_names=host.dof_names + tuple(names),
         parameter_names=host.parameter_names + tuple(extra_names),
         nominal=nominal,
@@ -94,6 +68,7 @@ def with_tmds(host: SymbolicModel, tmds: Sequence[TMDAttachment]) -> SymbolicMod
         D=D,
         K=K,
         description=host.description + f", with {len(tmds)} TMD(s) on " + ", ".join(t.dof for t in tmds),
+        tmd_names=tuple(names),
     )
 
 

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..plotting import figure, pretty, save
+from ..report.figures import figure, pretty, save
 from .statistics import Influence, _num, distribution_summary
 
 

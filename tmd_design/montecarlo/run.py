@@ -8,14 +8,14 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..executors import Executor, ProcessExecutor, SerialExecutor, make_executor, spectral_abscissa_batch
-from ..models import tmd_parameter_names, tmd_ratios
+from ..core import tmd_parameter_names, tmd_ratios
 from ..parameters import DRIFT, RATIOS, ParameterSpace
 from ..progress import RunOptions, status
 from ..recipe import cached_space, recipe_from_space
 from ..spec.montecarlo import MonteCarloSpec
 from ..stability import neutral_tolerance, spectral_abscissa
 from .result import DesignOutcome, MonteCarloResult
-from .sampling import Samples, draw
+from .sampling import Samples, correlation_matrix, draw
 from .statistics import influence, proportion_interval
 
 NO_TMD = "no TMD"
@@ -31,7 +31,7 @@ def design_value(space: ParameterSpace, name: str, overrides: Mapping[str, float
     si = dict(zip(space.model.parameter_names, P))
     for t in space.tmds:
         for r, v in zip(RATIOS, tmd_ratios(*(si[n] for n in tmd_parameter_names(t.name)), t.host_mass_kg,
-                                           t.omega_ref_rad_per_s)):
+                                           t.reference_omega_rad_per_s)):
             if name == f"{t.name}_{r}":
                 return float(v)
     space.check(name)
@@ -129,7 +129,7 @@ def run_monte_carlo(
         cases.append((name, s, {**common, **dict(ov)}))
     if host_space is not None:
         cases.append((NO_TMD, host_space, {k: v for k, v in spec.set.items() if k in host_space.names}))
-    samples = draw(spec.parameters, spec.samples, spec.seed, spec.correlation_matrix())
+    samples = draw(spec.parameters, spec.samples, spec.seed, correlation_matrix(spec))
     own = executor is None
     ex = _executor(spec, options) if own else executor
     try:
@@ -142,5 +142,5 @@ def run_monte_carlo(
     params = tuple(d.model_dump() for d in spec.parameters)
     run = {"executor": described, "time_s": time.perf_counter() - t0,
            "evaluations": int(spec.samples * len(cases)), "design_time_s": [o.time_s for o in outcomes]}
-    return MonteCarloResult(spec.name, params, spec.correlation_matrix(), samples.values, spec.seed, spec.confidence,
+    return MonteCarloResult(spec.name, params, correlation_matrix(spec), samples.values, spec.seed, spec.confidence,
                             spec.interval, outcomes, run, spec.description, spec.histogram_bins)

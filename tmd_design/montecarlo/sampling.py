@@ -33,6 +33,12 @@ class Samples:
     relative: tuple[bool, ...]
 
 
+def correlation_matrix(spec) -> np.ndarray:
+    """The correlation matrix of a Monte Carlo spec's parameters (identity when none is given)."""
+    n = len(spec.parameters)
+    return np.eye(n) if spec.correlation is None else np.array(spec.correlation, dtype=float)
+
+
 def lognormal_log_parameters(mean: float, std: float) -> tuple[float, float]:
     """(m, s) of log X for a lognormal X with the given mean and standard deviation."""
     s2 = float(np.log1p((std / mean) ** 2))

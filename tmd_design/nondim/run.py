@@ -6,7 +6,8 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..models import TMDAttachment, friction_oscillator, with_tmds
+from ..core import TMD
+from ..models import friction_oscillator, with_tmds
 from ..progress import RunOptions, status
 from ..spec.nondim import NondimensionalSpec
 from ..stability import spectrum_distance
@@ -17,7 +18,7 @@ from .scales import dimensionalise, nondimensionalise
 
 
 def round_trip_errors(
-    model_values: Mapping[str, float], family: str, tmds: Sequence[TMDAttachment]
+    model_values: Mapping[str, float], family: str, tmds: Sequence[TMD]
 ) -> tuple[float, float]:
     """(eigenvalue, parameter) relative errors of SI -> nondimensional -> SI.
 
@@ -40,7 +41,7 @@ def run_nondimensional(
     spec: NondimensionalSpec,
     model_values: Mapping[str, float],
     family: str,
-    tmds: Sequence[TMDAttachment],
+    tmds: Sequence[TMD],
     options: RunOptions,
     label: str = "problem",
 ) -> NondimensionalResult:
@@ -53,7 +54,7 @@ def run_nondimensional(
                 spec.boundary_points, options, marks, label)
     dm = design_map(problem, spec.mass_ratio_range, spec.damping_ratio_range, spec.design_points, options,
                     spec.tuning_ratio, spec.tmd_dof)
-    col = collapse_check(problem, spec.collapse_samples, spec.collapse_seed, options,
+    col = collapse_check(problem, spec.collapse_samples, spec.collapse_random_seed, options,
                          spec.collapse_coupling_ratio_range, spec.collapse_alpha_deg_range,
                          spec.collapse_contact_ratio_range, tuple(spec.collapse_families))
     return NondimensionalResult(

@@ -15,6 +15,7 @@ K_TMD* = m_R gamma^2, D_TMD* = 2 zeta_t gamma m_R. The stiffness matrix follows 
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
 from types import MappingProxyType
@@ -22,7 +23,8 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
-from ..models import SymbolicModel, TMDAttachment, state_matrix, tmd_ratios, tmd_si
+from ..core import TMD, tmd_ratios, tmd_si
+from ..models import SymbolicModel, state_matrix
 from ..models.friction_2dof import NORMAL_FORCE_MODELS
 
 #: Host groups of the nondimensional model, in parameter-vector order (KN only for "contact").
@@ -245,7 +247,7 @@ def nondimensional_model(
 def nondimensionalise(
     model_values: Mapping[str, float],
     family: str = "springs",
-    tmds: Sequence[TMDAttachment] = (),
+    tmds: Sequence[TMD] = (),
     reference_ky_N_per_m: float | None = None,
 ) -> NondimensionalProblem:
     """SI friction-oscillator values (+ SI TMDs) -> :class:`NondimensionalProblem`.
@@ -293,7 +295,7 @@ def nondimensionalise(
     return NondimensionalProblem(family, sc, host, nd)
 
 
-def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], list[TMDAttachment]]:
+def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], list[TMD]]:
     """Inverse of :func:`nondimensionalise`: SI model values and SI TMDs."""
     sc, h = problem.scales, problem.host
     ky, dscale, w0 = sc.ky_N_per_m, sc.damping_N_s_per_m, sc.omega0_rad_per_s
@@ -309,7 +311,7 @@ def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], li
     }
     if problem.family == "contact":
         values["kn_N_per_m"] = h["KN"] * ky
-    tmds = [TMDAttachment(t.name, t.dof, *tmd_si(t.mass_ratio, t.tuning_ratio, t.damping_ratio, sc.m_kg, w0))
+    tmds = [TMD(t.name, t.dof, *tmd_si(t.mass_ratio, t.tuning_ratio, t.damping_ratio, sc.m_kg, w0), sc.m_kg, w0 / (2 * math.pi))
             for t in problem.tmds]
     return values, tmds
 

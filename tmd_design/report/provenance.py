@@ -1,32 +1,23 @@
-"""Versions and revision of what produced a result."""
+"""Versions and revision of what produced a result (read from package metadata, not by import)."""
 
 from __future__ import annotations
 
 import platform
 import subprocess
+from importlib import metadata
 from pathlib import Path
 
-import casadi
-import numpy
-import scipy
-
-from .. import __version__
+PACKAGES = ("tmd_design", "casadi", "numpy", "scipy", "cvxpy")
 
 
 def versions() -> dict[str, str]:
-    out = {
-        "tmd_design": __version__,
-        "casadi": casadi.__version__,
-        "numpy": numpy.__version__,
-        "scipy": scipy.__version__,
-        "python": platform.python_version(),
-    }
-    try:
-        import cvxpy
-
-        out["cvxpy"] = cvxpy.__version__
-    except ImportError:  # pragma: no cover - cvxpy is a dependency
-        pass
+    out = {}
+    for name in PACKAGES:
+        try:
+            out[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:  # pragma: no cover - all are dependencies
+            continue
+    out["python"] = platform.python_version()
     return out
 
 

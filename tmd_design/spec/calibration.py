@@ -24,6 +24,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from .base import Finite, NonNegative, Positive, Range, Strict
+from .signal import SignalSource
 
 PARAMETERISATIONS = ("stiffness_scale", "ky_ratio")
 
@@ -32,7 +33,7 @@ class CalibrationTarget(Strict):
     """The measured mode: frequency plus growth rate or damping ratio, or a signal to identify it from.
 
     A signal target reads ``target: {signal: data/x.csv, channel: accel_m_per_s2}`` (the fields of
-    :class:`tmd_design.identify.SignalSource`); the pipeline identifies the mode before calibrating.
+    :class:`tmd_design.spec.signal.SignalSource`); the pipeline identifies the mode before calibrating.
     """
 
     frequency_hz: Positive | None = None
@@ -46,12 +47,10 @@ class CalibrationTarget(Strict):
     t_end_s: Finite | None = None
     max_frequency_hz: Positive | None = None
 
-    def signal_source(self):
+    def signal_source(self) -> SignalSource | None:
         """The signal part as an identification request (None for explicit numbers)."""
         if self.signal is None:
             return None
-        from ..identify import SignalSource
-
         return SignalSource(signal=self.signal, channel=self.channel, sample_rate_hz=self.sample_rate_hz,
                             t_start_s=self.t_start_s, t_end_s=self.t_end_s, max_frequency_hz=self.max_frequency_hz)
 
@@ -186,7 +185,7 @@ class CalibrationSpec(Strict):
     design_branches: Literal["all", "selected"] = "all"
     max_iterations: int = Field(default=500, ge=1)
     verify_rtol: Positive = 1e-6
-    seed: int = 0
+    random_seed: int = 0
 
     @model_validator(mode="after")
     def _unique_names(self) -> CalibrationSpec:

@@ -6,7 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, model_validator
 
-from .base import NonNegative, Positive, Range, Strict
+from .base import NonNegative, ParameterName, Positive, Range, Strict
 
 
 class LMICertificateSpec(Strict):
@@ -22,15 +22,16 @@ class LMICertificateSpec(Strict):
 
 
 class CertificatesSpec(Strict):
-    """Stability certificates over a drift interval of one parameter.
+    """Stability certificates over a drift range of one parameter.
 
-    ``interval`` is in factors of the parameter's value (r in [0.7, 1.3] means
-    ``drift_parameter`` in [0.7, 1.3] x its value); D and K must be affine in it.
+    ``parameter`` drifts as a factor r on its nominal value: ``ky_drift`` (default, the model's
+    drift target) or an SI parameter name; ``range`` is the range of r (r in [0.7, 1.3] means the
+    parameter in [0.7, 1.3] x its value). D and K must be affine in it.
     """
 
     enabled: bool = True
-    drift_parameter: str = "ky_N_per_m"
-    interval: Range = (0.7, 1.3)
+    parameter: ParameterName = "ky_drift"
+    range: Range = (0.7, 1.3)
     omega_ref_rad_per_s: Positive | None = None  # None: the problem's reference frequency
     decay_rate_rtol: Annotated[float, Field(gt=0.0, lt=0.5)] = 1e-7
     grid_points: Annotated[int, Field(ge=0)] = 20001  # LAPACK reference grid; 0 disables it
@@ -39,8 +40,8 @@ class CertificatesSpec(Strict):
 
     @model_validator(mode="after")
     def _positive_factors(self) -> "CertificatesSpec":
-        if self.interval[0] <= 0:
-            raise ValueError(f"interval factors must be > 0 (r scales a physical parameter), got {self.interval}")
+        if self.range[0] <= 0:
+            raise ValueError(f"range factors must be > 0 (r scales a physical parameter), got {self.range}")
         if self.grid_points == 1:
             raise ValueError("grid_points must be 0 (off) or >= 2")
         return self

@@ -11,8 +11,8 @@ from .base import NonNegative, Positive, Range, Strict
 Objective = Literal["min_max_growth", "min_mass"]
 
 
-class TMDSpec(Strict):
-    """One TMD: a number fixes a ratio, a [low, high] range frees it within bounds."""
+class TMDBoundsSpec(Strict):
+    """One TMD to design: a number fixes a ratio, a [low, high] range frees it within bounds."""
 
     name: str = "tmd1"
     dof: str = "y"
@@ -25,7 +25,7 @@ class TMDSpec(Strict):
         return (float(v), float(v)) if isinstance(v, (int, float)) else (float(v[0]), float(v[1]))
 
     @model_validator(mode="after")
-    def _positive_bounds(self) -> "TMDSpec":
+    def _positive_bounds(self) -> "TMDBoundsSpec":
         for f in ("mass_ratio", "tuning_ratio"):
             if self.bounds(f)[0] <= 0:
                 raise ValueError(f"{f} must be > 0")
@@ -35,8 +35,8 @@ class TMDSpec(Strict):
 
 
 class UncertainSpec(Strict):
-    """An uncertain parameter: ``ky_drift`` (factor r, ky = r ky_nominal) or a model parameter
-    name with an absolute range."""
+    """An uncertain parameter: ``ky_drift`` (the drift factor r on the model's drift target, see
+    :mod:`tmd_design.core.drift`) or a model parameter name with an absolute range."""
 
     parameter: str = "ky_drift"
     range: Range
@@ -74,7 +74,7 @@ class BaselinesSpec(Strict):
     enabled: bool = True
     grid_resolution: int = Field(21, ge=2, le=201)
     differential_evolution: bool = True
-    de_seed: int = 0
+    de_random_seed: int = 0
     de_popsize: int = Field(15, ge=4)
     de_maxiter: int = Field(300, ge=1)
     de_tol: NonNegative = 1e-8
@@ -96,7 +96,7 @@ class DesignSpec(Strict):
     objective: Objective | tuple[Objective, ...] = "min_max_growth"
     margin_per_s: NonNegative = 0.0
     reference_frequency_hz: Positive = 260.0
-    tmds: tuple[TMDSpec, ...] = (TMDSpec(),)
+    tmds: tuple[TMDBoundsSpec, ...] = (TMDBoundsSpec(),)
     uncertain: tuple[UncertainSpec, ...] = (UncertainSpec(range=(0.7, 1.3)),)
     tolerances: TolerancesSpec = TolerancesSpec()
     verification: VerificationSpec = VerificationSpec()
@@ -113,7 +113,7 @@ class DesignSpec(Strict):
 
     @field_validator("tmds")
     @classmethod
-    def _unique_tmds(cls, v: tuple[TMDSpec, ...]) -> tuple[TMDSpec, ...]:
+    def _unique_tmds(cls, v: tuple[TMDBoundsSpec, ...]) -> tuple[TMDBoundsSpec, ...]:
         if not v:
             raise ValueError("at least one TMD")
         names = [t.name for t in v]

@@ -19,6 +19,19 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 
+# Keys of schema 1 and their schema-2 names (one word per concept: ``random_seed`` is never the
+# seed study, ``range`` is every range of a drift factor).
+RENAMED_KEYS = {
+    "drift_parameter": "parameter",
+    "interval": "range",
+    "seed": "random_seed",
+    "de_seed": "de_random_seed",
+    "collapse_seed": "collapse_random_seed",
+    "seed_critical_values": "quoted_critical_values",
+    "seed_source": "quoted_source",
+}
+
+
 class ProblemError(Exception):
     """A problem file that cannot be used; ``str(err)`` is the complete user-facing message."""
 
@@ -38,6 +51,11 @@ class Located:
                 return self.lines[path[:k]]
         return None
 
+    @property
+    def source_dir(self) -> Path:
+        """The folder relative paths in the document are relative to."""
+        return Path(self.source).parent
+
     def where(self, path: tuple) -> str:
         line = self.line_of(path)
         return f"{self.source}:{line}" if line else self.source
@@ -51,11 +69,11 @@ def _construct(node: yaml.Node, path: tuple, lines: dict, source: str, scalars: 
         for knode, vnode in node.value:
             key = scalars.construct_object(knode, deep=True)
             if not isinstance(key, (str, int, float, bool)) or key is None:
-                raise ProblemError(f"{source}:{knode.start_mark.line + 1}: {_dotted(path) or '<top>'}: "
+                raise ProblemError(f"{source}:{knode.start_mark.line + 1}: {dotted(path) or '<top>'}: "
                                    f"keys must be plain scalars, found {type(key).__name__}")
             if key in out:
                 raise ProblemError(
-                    f"{source}:{knode.start_mark.line + 1}: {_dotted(path + (key,))}: duplicate key "
+                    f"{source}:{knode.start_mark.line + 1}: {dotted(path + (key,))}: duplicate key "
                     f"(first given on line {lines[path + (key,)]}); remove one of them"
                 )
             lines[path + (key,)] = knode.start_mark.line + 1
@@ -99,7 +117,7 @@ def parse_located(text: str, source: str) -> Located:
     return Located(data=data, lines=lines, source=source)
 
 
-def _dotted(path: tuple) -> str:
+def dotted(path: tuple) -> str:
     out = ""
     for p in path:
         out += f"[{p}]" if isinstance(p, int) else (f".{p}" if out else str(p))
@@ -220,13 +238,15 @@ def _message(err: dict, located: Located, root: type[BaseModel]) -> str:
     if kind == "missing" and loc:
         path = path + (loc[-1],)
     where = located.where(path)
-    key = _dotted(path) or "<top>"
+    key = dotted(path) or "<top>"
     if kind == "extra_forbidden":
         parent = path[:-1]
         allowed = allowed_keys(root, located.data, parent)
         bad = str(path[-1])
         close = difflib.get_close_matches(bad, allowed, n=1, cutoff=0.6)
         hint = f"; did you mean '{close[0]}'?" if close else ""
+        if RENAMED_KEYS.get(bad) in allowed:
+            hint = f"; renamed to '{RENAMED_KEYS[bad]}' in schema 2 (see the README's migration note)"
         listing = f" Allowed here: {', '.join(allowed)}." if allowed else ""
         return f"{where}: {key}: unknown key{hint}{listing}"
     if kind == "missing":

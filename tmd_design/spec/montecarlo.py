@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from typing import Annotated, Literal
 
-import numpy as np
 from pydantic import Field, model_validator
 
 from .model import TMDSpec
@@ -84,7 +83,7 @@ class MonteCarloSpec(Strict):
     kind: Literal["monte_carlo"]
     name: Name
     samples: Annotated[int, Field(ge=10, le=100_000_000)] = 10000
-    seed: Annotated[int, Field(ge=0)] = 0
+    random_seed: Annotated[int, Field(ge=0)] = 0
     parameters: Annotated[list[UncertainParameter], Field(min_length=1)]
     correlation: list[list[Finite]] | None = None
     set: Overrides = {}
@@ -107,24 +106,42 @@ class MonteCarloSpec(Strict):
             check_correlation(self.correlation, len(names))
         return self
 
-    def correlation_matrix(self) -> np.ndarray:
-        n = len(self.parameters)
-        return np.eye(n) if self.correlation is None else np.array(self.correlation, dtype=float)
+
+def _cholesky_pivot(A: list[list[float]]) -> float:
+    """Smallest Cholesky pivot of a symmetric matrix (<= 0: not positive definite); pure Python."""
+    n = len(A)
+    L = [[0.0] * n for _ in range(n)]
+    smallest = float("inf")
+    for j in range(n):
+        d = A[j][j] - sum(L[j][k] ** 2 for k in range(j))
+        smallest = min(smallest, d)
+        if d <= 0:
+            return d
+        L[j][j] = d**0.5
+        for i in range(j + 1, n):
+            L[i][j] = (A[i][j] - sum(L[i][k] * L[j][k] for k in range(j))) / L[j][j]
+    return smallest
 
 
-def check_correlation(R: list[list[float]] | np.ndarray, n: int, tol: float = 1e-10) -> None:
-    """ValueError unless ``R`` is an n x n symmetric positive-definite matrix with unit diagonal."""
-    rows = [len(r) for r in R] if not isinstance(R, np.ndarray) else [R.shape[-1]] * R.shape[0]
-    if len(rows) != n or any(k != n for k in rows):
-        raise ValueError(f"correlation must be {n} x {n} (one row and column per parameter), found rows of lengths {rows}")
-    A = np.asarray(R, dtype=float)
-    if not np.allclose(np.diag(A), 1.0, rtol=0, atol=tol):
-        raise ValueError(f"correlation must have a unit diagonal, found {np.diag(A).tolist()}")
-    if not np.allclose(A, A.T, rtol=0, atol=tol):
-        i, j = np.unravel_index(np.argmax(np.abs(A - A.T)), A.shape)
-        raise ValueError(f"correlation must be symmetric: entry [{i}][{j}] = {A[i, j]} but [{j}][{i}] = {A[j, i]}")
-    if np.any(np.abs(A) > 1.0):
+def check_correlation(R, n: int, tol: float = 1e-10) -> None:
+    """ValueError unless ``R`` is an n x n symmetric positive-definite matrix with unit diagonal.
+
+    ``R`` is a nested sequence (or anything with ``tolist``); checked in pure Python, so the schema
+    needs no numerical library.
+    """
+    rows = R.tolist() if hasattr(R, "tolist") else [list(r) for r in R]
+    lengths = [len(r) for r in rows]
+    if len(rows) != n or any(k != n for k in lengths):
+        raise ValueError(f"correlation must be {n} x {n} (one row and column per parameter), found rows of lengths {lengths}")
+    A = [[float(v) for v in r] for r in rows]
+    diag = [A[i][i] for i in range(n)]
+    if any(abs(d - 1.0) > tol for d in diag):
+        raise ValueError(f"correlation must have a unit diagonal, found {diag}")
+    i, j = max(((i, j) for i in range(n) for j in range(n)), key=lambda ij: abs(A[ij[0]][ij[1]] - A[ij[1]][ij[0]]))
+    if abs(A[i][j] - A[j][i]) > tol:
+        raise ValueError(f"correlation must be symmetric: entry [{i}][{j}] = {A[i][j]} but [{j}][{i}] = {A[j][i]}")
+    if any(abs(v) > 1.0 for r in A for v in r):
         raise ValueError("correlation entries must lie in [-1, 1]")
-    smallest = float(np.linalg.eigvalsh(A).min())
-    if smallest <= tol:
-        raise ValueError(f"correlation must be positive definite; its smallest eigenvalue is {smallest:.3g}")
+    pivot = _cholesky_pivot(A)
+    if pivot <= tol:
+        raise ValueError(f"correlation must be positive definite; its smallest Cholesky pivot is {pivot:.3g}")

@@ -37,7 +37,7 @@ class NondimensionalSpec(Strict):
     tuning_ratio: Positive | None = None
     tmd_dof: Literal["x", "y"] = "y"
     collapse_samples: Annotated[int, Field(ge=2, le=100000)] = 200
-    collapse_seed: Annotated[int, Field(ge=0)] = 0
+    collapse_random_seed: Annotated[int, Field(ge=0)] = 0
     collapse_coupling_ratio_range: Range = (0.05, 2.0)
     collapse_alpha_deg_range: Range = (10.0, 80.0)
     collapse_contact_ratio_range: Range = (0.1, 3.0)

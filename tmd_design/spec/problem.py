@@ -5,10 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from .base import Name, Strict
-from .loader import Located, ProblemError, _dotted, load_located, validate_located
+from .loader import Located, ProblemError, dotted, load_located, validate_located
 from .calibration import CalibrationSpec
 from .certificates import CertificatesSpec
-from .identify import SignalSource
+from .signal import SignalSource
 from .claims import ClaimsSpec
 from .design import DesignSpec
 from .floquet import FloquetSpec
@@ -70,23 +70,29 @@ def physics_errors(problem: Problem) -> list[tuple[tuple, str]]:
     return out
 
 
-def design_names(problem: Problem) -> list[str]:
-    """Names later sections may refer to: no_tmd, model_tmds, the design's, time_domain's own."""
+def declared_designs(problem: Problem) -> tuple[str, ...]:
+    """Every design name the problem's stages produce, in order; the one list that validation
+    checks references against and the pipeline's catalogue is made from.
+
+    ``no_tmd`` (the bare host) always; ``model_tmds`` (the model section's TMDs); with a design
+    section ``optimised`` (its first objective), one per objective and ``seed_tmd`` (the seed
+    study's 5 % / 1.0 / 10 % TMD at the design's reference frequency); the time-domain section's own.
+    """
     names = ["no_tmd"]
     if problem.model.tmds:
         names.append("model_tmds")
     if problem.design is not None:
-        names += ["optimised", "seed_tmd", *problem.design.objectives]
+        names += ["optimised", *problem.design.objectives, "seed_tmd"]
     if problem.time_domain is not None:
         names += [d.name for d in problem.time_domain.designs]
-    return names
+    return tuple(dict.fromkeys(names))
 
 
 def reference_errors(problem: Problem) -> list[tuple[tuple, str]]:
     """Design names used by floquet and time_domain that nothing defines (caught before running)."""
     import difflib
 
-    known = design_names(problem)
+    known = declared_designs(problem)
     uses = [(("floquet", i, "design"), f.design) for i, f in enumerate(problem.floquet)]
     if problem.time_domain is not None:
         uses += [(("time_domain", "runs", i, "designs", j), d)
@@ -105,7 +111,7 @@ def checked_problem(located: Located) -> Problem:
     problem = validate_located(Problem, located)
     errors = physics_errors(problem) + reference_errors(problem)
     if errors:
-        raise ProblemError("\n".join(f"{located.where(p)}: {_dotted(p)}: {m}" for p, m in errors))
+        raise ProblemError("\n".join(f"{located.where(p)}: {dotted(p)}: {m}" for p, m in errors))
     return problem
 
 

@@ -11,7 +11,6 @@ from .model import TMDSpec
 from .montecarlo import MonteCarloSpec
 
 
-
 class Overlay(Strict):
     """A second curve on the same axes, e.g. undamped against damped."""
 
@@ -30,8 +29,9 @@ class SweepSpec(Strict):
     overlays: list[Overlay] = []
     description: str = ""
     tmds: list[TMDSpec] | None = None  # None: the model's TMDs; a list (maybe empty) replaces them
-    seed_critical_values: list[Finite] | None = None
-    seed_source: str = ""
+    # Critical values a source quotes (e.g. a paper read off a plot), compared with the exact ones.
+    quoted_critical_values: list[Finite] | None = None
+    quoted_source: str = ""
 
 
 class Axis(Strict):

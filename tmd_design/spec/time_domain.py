@@ -25,6 +25,8 @@ from typing import Annotated, Literal
 from pydantic import Field, model_validator
 
 from .base import Finite, Name, Positive, Strict
+from .expressions import check_expression
+from .presets import preset_expression
 from .model import TMDSpec
 
 PresetName = Literal["constant_sinusoidal", "progressive", "progressive_regressive"]
@@ -47,9 +49,6 @@ class VariationSpec(Strict):
 
     @model_validator(mode="after")
     def _one_source(self) -> "VariationSpec":
-        from ..timedomain.expressions import parse_expression
-        from ..timedomain.scenarios import preset_expression
-
         if (self.expression is None) == (self.preset is None):
             raise ValueError("give exactly one of 'expression' (a function of t) or 'preset'")
         if self.preset is not None:
@@ -62,14 +61,10 @@ class VariationSpec(Strict):
         else:
             if self.preset_options:
                 raise ValueError("preset_options only apply with 'preset'")
-            import casadi as ca
-
-            parse_expression(self.expression, ca.SX.sym("t"))
+            check_expression(self.expression)
         return self
 
     def expression_text(self) -> str:
-        from ..timedomain.scenarios import preset_expression
-
         return self.expression if self.expression is not None else preset_expression(self.preset, **self.preset_options)
 
 

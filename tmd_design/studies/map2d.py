@@ -4,13 +4,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
-from matplotlib.colors import TwoSlopeNorm
 
 from ..parameters import ParameterSpace
-from ..plotting import figure, pretty, save
 from ..progress import RunOptions, progress
 from ..stability import abscissa_and_tolerance
 
@@ -19,6 +17,9 @@ CHUNK = 20000
 
 @dataclass(frozen=True)
 class MapResult:
+    """Spectral abscissa on a (y, x) grid of two parameters."""
+
+    kind: ClassVar[str] = "map"
     name: str
     x_parameter: str
     y_parameter: str
@@ -35,65 +36,11 @@ class MapResult:
         """Fraction of grid points with spectral abscissa <= the numerical-zero tolerance."""
         return float(np.mean(self.spectral_abscissa <= self.tolerance))
 
-    def to_summary(self) -> dict:
-        k = np.unravel_index(np.argmin(self.spectral_abscissa), self.spectral_abscissa.shape)
-        K = np.unravel_index(np.argmax(self.spectral_abscissa), self.spectral_abscissa.shape)
-        return {
-            "name": self.name,
-            "kind": "map",
-            "parameter": [self.x_parameter, self.y_parameter],
-            "x_range": [float(self.x[0]), float(self.x[-1]), int(len(self.x))],
-            "y_range": [float(self.y[0]), float(self.y[-1]), int(len(self.y))],
-            "set": dict(self.overrides),
-            "stable_fraction": self.stable_fraction,
-            "min_growth_rate": float(self.spectral_abscissa[k]),
-            "min_growth_rate_at": [float(self.x[k[1]]), float(self.y[k[0]])],
-            "max_growth_rate": float(self.spectral_abscissa[K]),
-            "max_growth_rate_at": [float(self.x[K[1]]), float(self.y[K[0]])],
-            "critical_values": [],
-            "unstable_intervals": [],
-        }
-
-    def plot(self, path: Path) -> Path:
-        fig, ax = figure(size=(6.4, 4.6))
-        # Numerically-zero growth rates (neutral undamped points) are drawn as exactly zero so the
-        # boundary contour does not trace LAPACK noise.
-        S = np.where(np.abs(self.spectral_abscissa) <= self.tolerance, 0.0, self.spectral_abscissa)
-        lim = float(np.max(np.abs(S))) or 1.0
-        lo, hi = float(S.min()), float(S.max())
-        norm = TwoSlopeNorm(vmin=min(lo, -1e-12 * lim), vcenter=0.0, vmax=max(hi, 1e-12 * lim))
-        mesh = ax.pcolormesh(self.x, self.y, S, cmap="RdBu_r", norm=norm, shading="auto")
-        fig.colorbar(mesh, ax=ax, label="spectral abscissa max Re λ [1/s]")
-        level = self.tolerance if np.any(S == 0.0) else 0.0
-        crosses = bool(np.any(S <= level) and np.any(S > level))
-        if crosses:
-            ax.contour(self.x, self.y, S, levels=[level], colors="w", linewidths=1.8)
-            ax.plot([], [], color="w", lw=1.8, label="σ = 0")
-        for label, mx, my in self.markers:
-            ax.plot(mx, my, marker="*", ms=11, mec="k", mfc="gold", ls="none", label=label)
-        ax.set_xlabel(pretty(self.x_parameter))
-        ax.set_ylabel(pretty(self.y_parameter))
-        ax.set_title(f"Stability map: {self.name}")
-        if self.markers or crosses:
-            ax.legend(loc="upper right", facecolor="0.85")
-        return save(fig, path)
-
-    def report_markdown(self, fig_dir: Path, rel: str) -> str:
-        fig = self.plot(fig_dir / f"{self.name}_map.png")
-        s = self.to_summary()
-        lines = [
-            f"### Map `{self.name}`: {self.x_parameter} x {self.y_parameter} ({len(self.x)} x {len(self.y)} points)",
-            "",
-            self.description,
-            "",
-            f"Stable fraction of the grid: {100 * s['stable_fraction']:.1f} %. Largest decay (min spectral abscissa) "
-            f"{s['min_growth_rate']:.4g} 1/s at ({s['min_growth_rate_at'][0]:.4g}, {s['min_growth_rate_at'][1]:.4g}); "
-            f"largest growth {s['max_growth_rate']:.4g} 1/s at ({s['max_growth_rate_at'][0]:.4g}, {s['max_growth_rate_at'][1]:.4g}).",
-            "",
-            f"![map {self.name}]({rel}/{fig.name})",
-            "",
-        ]
-        return "\n".join(lines)
+    def extreme(self, which: str) -> tuple[float, float, float]:
+        """(growth rate [1/s], x, y) of the ``"min"`` or ``"max"`` spectral abscissa of the grid."""
+        S = self.spectral_abscissa
+        k = np.unravel_index(np.argmin(S) if which == "min" else np.argmax(S), S.shape)
+        return float(S[k]), float(self.x[k[1]]), float(self.y[k[0]])
 
 
 def spectral_abscissa_grid(space: ParameterSpace, xp: str, x: np.ndarray, yp: str, y: np.ndarray,

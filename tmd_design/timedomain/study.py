@@ -18,7 +18,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..floquet import floquet
-from ..models import SEED_TMD_RATIOS, SymbolicModel, TMDAttachment, friction_oscillator, host_mass, tmd_si, with_tmds
+from ..core import SEED_TMD_RATIOS, TMD, Design
+from ..models import SymbolicModel, friction_oscillator, host_mass, with_tmds
 from ..progress import RunOptions, progress
 from ..stability import modes, spectral_abscissa
 from .integrate import IntegratorOptions, simulate
@@ -29,25 +30,14 @@ from .scenarios import ParameterVariation, Scenario, seed_robustness_scenarios
 NO_TMD = "no_tmd"
 
 
-@dataclass(frozen=True)
-class Design:
-    """A named set of TMDs in SI units (empty: the bare host)."""
-
-    name: str
-    tmds: tuple[TMDAttachment, ...] = ()
-
-    def __post_init__(self) -> None:
-        object.__setattr__(self, "tmds", tuple(self.tmds))
-
-
 def seed_tmd_design(
     host: SymbolicModel, frequency_hz: float = 260.0, dof: str = "y", name: str = "seed_tmd",
     mass_ratio: float = SEED_TMD_RATIOS[0], tuning_ratio: float = SEED_TMD_RATIOS[1],
     damping_ratio: float = SEED_TMD_RATIOS[2], tmd_name: str = "tmd1",
 ) -> Design:
     """The seed's TMD: 5 % mass ratio, 10 % damping ratio, tuned to the 260 Hz moan, on y."""
-    m, k, d = tmd_si(mass_ratio, tuning_ratio, damping_ratio, host_mass(host, dof), 2 * math.pi * frequency_hz)
-    return Design(name, (TMDAttachment(tmd_name, dof, m, k, d),))
+    tmd = TMD.from_ratios(tmd_name, dof, mass_ratio, tuning_ratio, damping_ratio, host_mass(host, dof), frequency_hz)
+    return Design(name, (tmd,))
 
 
 def run_designs(
@@ -266,12 +256,13 @@ def design_from_spec(spec, host: SymbolicModel) -> Design:
     for t in spec.tmds:
         if t.dof not in host.dof_names:
             raise KeyError(f"design {spec.name!r}: TMD {t.name!r} on unknown DOF {t.dof!r}; DOFs: {', '.join(host.dof_names)}")
+        m_host = host_mass(host, t.dof)
         if t.m_kg is not None:
-            m, k, d = t.m_kg, t.k_N_per_m, t.d_N_s_per_m
+            f_ref = t.reference_frequency_hz or math.sqrt(t.k_N_per_m / t.m_kg) / (2 * math.pi)
+            tmds.append(TMD(t.name, t.dof, float(t.m_kg), float(t.k_N_per_m), float(t.d_N_s_per_m), m_host, f_ref))
         else:
-            m, k, d = tmd_si(t.mass_ratio, t.tuning_ratio, t.damping_ratio, host_mass(host, t.dof),
-                             2 * math.pi * t.reference_frequency_hz)
-        tmds.append(TMDAttachment(t.name, t.dof, float(m), float(k), float(d)))
+            tmds.append(TMD.from_ratios(t.name, t.dof, t.mass_ratio, t.tuning_ratio, t.damping_ratio, m_host,
+                                        t.reference_frequency_hz))
     return Design(spec.name, tuple(tmds))
 
 

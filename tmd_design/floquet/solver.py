@@ -25,9 +25,9 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
-from .models import SymbolicModel
-from .progress import RunOptions, progress
-from .stability import abscissa_and_tolerance, time_scale
+from ..models import SymbolicModel
+from ..progress import RunOptions, progress
+from ..stability import abscissa_and_tolerance, time_scale
 
 Kind = Literal["factor", "absolute"]
 Method = Literal["adams", "bdf"]

@@ -1,0 +1,43 @@
+"""Pipeline stage ``certificates``: frozen-time and arbitrary-variation certificates per design."""
+
+from __future__ import annotations
+
+import math
+
+from ..context import Context
+from ..core import Design
+from ..models import with_tmds
+from ..progress import RunOptions
+from ..sections import CertificatesSection
+from ..spec.certificates import CertificatesSpec
+from ..spec.loader import ProblemError
+from ..spec.problem import Problem
+from .study import run_certificates
+
+# The designs certified, in this order, when the catalogue has them.
+CERTIFIED = ("no_tmd", "optimised", "min_mass", "seed_tmd", "model_tmds")
+
+
+def applies(problem: Problem) -> bool:
+    return problem.certificates is not None and problem.certificates.enabled
+
+
+def run(spec: CertificatesSpec, ctx: Context) -> CertificatesSection:
+    w = 2 * math.pi * ctx.reference_frequency_hz()
+    entries = []
+    for name in (n for n in CERTIFIED if n in ctx.catalogue):
+        model = with_tmds(ctx.host, list(ctx.catalogue.get(name).tmds))
+        try:
+            entries.append((name, run_certificates(model, spec, None, w, ctx.options)))
+        except (KeyError, ValueError) as exc:
+            raise ProblemError(f"certificates ({name}): {exc.args[0] if exc.args else exc}") from None
+    return CertificatesSection(tuple(entries))
+
+
+def frozen_certificate(spec: CertificatesSpec, host, design: Design, reference_frequency_hz: float,
+                       options: RunOptions) -> float | None:
+    """The certified frozen-time decay rate [1/s] of one design (no LMI), None if not certified."""
+    frozen_only = spec.model_copy(update={"lmi": spec.lmi.model_copy(update={"enabled": False})})
+    c = run_certificates(with_tmds(host, list(design.tmds)), frozen_only, None,
+                         2 * math.pi * reference_frequency_hz, options)
+    return c.frozen.decay_rate_1_per_s if c.frozen.certified else None

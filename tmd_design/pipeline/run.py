@@ -1,0 +1,49 @@
+"""Run a problem: build the host, then every stage of :data:`~tmd_design.pipeline.stages.STAGES`
+that applies, in order. Pure computation; writing is :mod:`tmd_design.report`."""
+
+from __future__ import annotations
+
+import time
+
+from ..build import build_host
+from ..context import Context
+from ..progress import RunOptions, status
+from ..spec.loader import Located, ProblemError
+from ..spec.problem import Problem
+from .result import ModelSummary, ProblemResult, Section
+from .stages import STAGES
+from .validate import check_names
+
+
+def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), executor=None) -> ProblemResult:
+    """Build the model and run every stage of ``problem`` in pipeline order.
+
+    ``executor`` (see :mod:`tmd_design.executors`) overrides the executors named in the problem.
+    """
+    t0 = time.perf_counter()
+    host = build_host(problem.model, located.source_dir)
+    ctx = Context.initial(problem, located.source, host, options, executor)
+    check_names(problem, ctx, located)
+    timings = {"build_model": time.perf_counter() - t0}
+    sections, messages, failed = [], [], False
+    for stage in STAGES:
+        if not stage.applies(problem):
+            continue
+        status(f"[{ctx.name}] {stage.heading}", options)
+        t = time.perf_counter()
+        result = stage.run(stage.spec(problem), ctx)
+        timings[stage.key] = time.perf_counter() - t
+        if result is None:
+            continue
+        sections.append(Section(stage.key, stage.heading, result))
+        ctx = stage.advance(ctx.with_result(stage.key, result), result)
+        out = stage.outcome(result)
+        messages += out.messages
+        failed = failed or out.failed
+        if out.stop:
+            break
+    return ProblemResult(ctx.name, problem, located.source, ModelSummary.of(ctx.space.model), tuple(sections),
+                         "failed" if failed else "ok", tuple(messages), timings)
+
+
+__all__ = ["ProblemError", "run"]

@@ -1,0 +1,80 @@
+"""Figures: one look for every figure of a report, drawn on matplotlib ``Figure`` objects.
+
+No pyplot and no backend switch: a ``Figure`` made here saves itself with the Agg canvas, so
+importing the report never changes a notebook's backend.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib as mpl
+from matplotlib.figure import Figure
+
+STYLE = {
+    "figure.dpi": 110,
+    "savefig.dpi": 110,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "font.size": 9,
+    "legend.fontsize": 8,
+}
+
+
+def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (6.4, 3.6), **kw):
+    """(Figure, axes) in the report style, with constrained layout."""
+    with mpl.rc_context(STYLE):
+        fig = Figure(figsize=size, layout="constrained")
+        return fig, fig.subplots(nrows, ncols, **kw)
+
+
+def save(fig: Figure, path: Path | str, dpi: int | None = None) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with mpl.rc_context(STYLE):
+        fig.savefig(path, dpi=dpi or STYLE["savefig.dpi"])
+    return path
+
+
+def mark_zero(ax, label: str = "σ = 0") -> None:
+    """The stability boundary sigma = 0 on a growth-rate axis."""
+    ax.axhline(0.0, color="k", lw=0.8, ls="--", label=label)
+
+
+def pretty(name: str) -> str:
+    """Axis label with unit for a parameter name like ``kx_N_per_m``."""
+    units = {"_N_per_m": " [N/m]", "_N_s_per_m": " [N s/m]", "_kg": " [kg]", "_deg": " [deg]", "_hz": " [Hz]"}
+    for suffix, unit in units.items():
+        if name.endswith(suffix):
+            return name[: -len(suffix)] + unit
+    if name in ("mu",):
+        return "friction coefficient μ [-]"
+    if name == "ky_drift":
+        return "stiffness drift factor r = k_y / k_y,nominal [-]"
+    if name == "stiffness_scale":
+        return "stiffness scale (K_s factor) [-]"
+    return name + " [-]"
+
+
+class Figures:
+    """The figures of one report: renderers draw, this names, saves and links them.
+
+    ``folder`` None draws nothing to disk (the Markdown still links the names).
+    """
+
+    def __init__(self, folder: Path | None, rel: str = "figures") -> None:
+        self.folder = None if folder is None else Path(folder)
+        self.rel = rel
+        self.names: list[str] = []
+
+    def add(self, stem: str, fig: Figure, caption: str, dpi: int | None = None) -> str:
+        """Save ``fig`` as ``stem.png``; returns the Markdown image line."""
+        name = f"{stem}.png"
+        if name in self.names:
+            raise ValueError(f"figure {name} written twice in one report")
+        self.names.append(name)
+        if self.folder is not None:
+            save(fig, self.folder / name, dpi)
+        return f"![{caption}]({self.rel}/{name})"

@@ -1,0 +1,38 @@
+"""Pipeline stage ``time_domain``: the problem's runs, or the seed's drift scenarios for its designs."""
+
+from __future__ import annotations
+
+from ..context import Context
+from ..core import Design
+from ..spec.loader import ProblemError
+from ..spec.problem import Problem
+from .result import TimeDomainStudy
+from .study import design_from_spec, run_spec, seed_robustness_study
+
+# With a design section and no time_domain section, the seed's drift scenarios run for these.
+AUTOMATIC = ("no_tmd", "seed_tmd", "optimised")
+
+
+def applies(problem: Problem) -> bool:
+    return problem.time_domain is not None or problem.design is not None
+
+
+def own_designs(ctx: Context) -> list[Design]:
+    """The time-domain section's own designs, resolved on the host."""
+    spec = ctx.problem.time_domain
+    return [] if spec is None else [design_from_spec(d, ctx.host) for d in spec.designs]
+
+
+def run(spec, ctx: Context) -> TimeDomainStudy:
+    try:
+        if spec is None:
+            chosen = [ctx.catalogue.get(n) for n in AUTOMATIC if n in ctx.catalogue]
+            return seed_robustness_study(ctx.host, chosen, ctx.host.drift_target, ctx.options)
+        cat = ctx.catalogue.with_designs(own_designs(ctx))
+        return run_spec(spec, ctx.host, {n: cat.get(n) for n in cat}, ctx.options)
+    except (KeyError, ValueError) as exc:
+        raise ProblemError(f"time_domain: {exc.args[0] if exc.args else exc}") from None
+
+
+def advance(ctx: Context, result: TimeDomainStudy) -> Context:
+    return ctx.with_designs(own_designs(ctx))
