@@ -15,12 +15,14 @@ from typing import Any
 
 import numpy as np
 
-from tmd_design.reference_hosts import HIGH_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
 
 HERE = pathlib.Path(__file__).resolve().parent
 ROOT = HERE.parent
 
-# Calibrated brake-moan host (problems/brake_moan_260hz.yaml; defined in tmd_design.reference_hosts).
+# Calibrated brake-moan host (problems/brake_moan_260hz.yaml, calibrated when loaded: tmd_design.seed_study.hosts).
 CALIBRATED = dict(HIGH_EDGE)
 
 

@@ -45,7 +45,10 @@ from tmd_design.design.verify import verify_design
 from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions
 from tmd_design.spec.design import DesignSpec
-from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 HOSTS = {"high_ky_edge": dict(HIGH_EDGE), "low_ky_edge": dict(LOW_EDGE)}
 QUIET = RunOptions(quiet=True)

@@ -36,7 +36,9 @@ from scipy.linalg import expm
 from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
 from tmd_design.timedomain.integrate import parameter_expressions
 from tmd_design.timedomain.scenarios import ParameterVariation, preset_expression
-from tmd_design.reference_hosts import LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 EDGE = dict(LOW_EDGE)
 

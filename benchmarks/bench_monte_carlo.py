@@ -38,7 +38,9 @@ from tmd_design.progress import RunOptions
 from tmd_design.recipe import recipe_from_space
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
-from tmd_design.reference_hosts import LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 EDGE = dict(LOW_EDGE)
 

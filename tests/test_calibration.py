@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -19,6 +20,9 @@ from tmd_design.calibration import calibrate
 from tmd_design.models import friction_oscillator
 from tmd_design.models.base import state_matrix
 from tmd_design.progress import RunOptions
+from tmd_design.report.figures import Figures, figure
+from tmd_design.report.render import calibration as render
+from tmd_design.seed_study.hosts import shipped_host
 from tmd_design.spec.calibration import CalibrationSpec, growth_rate_from_damping
 
 QUIET = RunOptions(quiet=True)
@@ -34,8 +38,6 @@ SHIPPED = {
     "structural_damping": {"modal_damping_ratio": 0.01},
     "multistart": 8,
 }
-LOW_EDGE = {"kx_N_per_m": 2367975.026, "ky_N_per_m": 2215240.636, "kc_N_per_m": 753252.8556, "mu": 0.1587894052}
-LOW_EDGE_D = 26.79150215
 
 
 def _spec(**changes) -> CalibrationSpec:
@@ -70,20 +72,20 @@ def test_shipped_problem_matches_fsolve_and_lapack(shipped):
     dom = ev[np.argmax(ev.real)]
     assert dom.real == pytest.approx(SIGMA_T, rel=1e-6)
     assert dom.imag / (2 * math.pi) == pytest.approx(F_T, rel=1e-6)
-    assert s.ipopt_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+    assert s.solver_status in ("Solve_Succeeded", "Solved_To_Acceptable_Level")
     # Unique for (scale, mu) free (contract): every start lands on the same point.
     assert r.unique and len(r.solutions) == 1 and s.n_starts == 8
 
 
 def test_shipped_summary_is_json_and_complete(shipped, tmp_path):
-    summary = shipped.to_summary()
+    summary = render.summary(shipped)
     json.dumps(summary, allow_nan=False)
-    for key in ("status", "parameters", "dominant_eigenvalue", "frequency_hz", "growth_rate", "iterations",
-                "ipopt_status", "residuals", "solve_time_s", "moved_parameters"):
+    for key in ("status", "parameters", "dominant_eigenvalue_per_s", "frequency_hz", "growth_rate_per_s", "iterations",
+                "solver_status", "residuals", "solve_time_s", "moved_parameters"):
         assert key in summary
-    assert summary["dominant_eigenvalue"]["real"] == pytest.approx(SIGMA_T, rel=1e-6)
+    assert summary["dominant_eigenvalue_per_s"]["real"] == pytest.approx(SIGMA_T, rel=1e-6)
     assert summary["moved_parameters"]["mu"]["moved"] is True
-    md = shipped.report_markdown(tmp_path, "fig")
+    md = render.markdown(shipped, Figures(tmp_path, "fig"))
     assert "fig/calibration_windows.png" in md and (tmp_path / "calibration_windows.png").exists()
 
 
@@ -116,7 +118,7 @@ def test_unreachable_target_is_reported_not_produced():
     )
     r = calibrate(friction_oscillator(), spec, QUIET)
     assert r.status == "infeasible" and not r.ok
-    assert r.calibrated_nominal is None and r.to_summary()["parameters"] is None
+    assert r.calibrated_nominal is None and render.summary(r)["parameters"] is None
     assert "not reachable" in r.message
     # Independent: at mu = 0.4 (the bound) with the scale putting the flutter mode at 260 Hz,
     # LAPACK gives 70.2676 1/s; growth rises with mu, so this is the largest reachable.
@@ -125,7 +127,7 @@ def test_unreachable_target_is_reported_not_produced():
                       "dx_N_s_per_m": D_MODAL, "dy_N_s_per_m": D_MODAL})
         return ev[np.argmax(ev.real)]
     s = brentq(lambda s: dom(s).imag - W_T, 1e5, 2e5, xtol=1e-10)
-    assert r.best_reachable_growth_rate == pytest.approx(dom(s).real, rel=1e-6)
+    assert r.best_reachable_growth_rate_per_s == pytest.approx(dom(s).real, rel=1e-6)
 
 
 def test_partner_mode_target_is_not_dominant():
@@ -133,7 +135,7 @@ def test_partner_mode_target_is_not_dominant():
     # -d/m - 12.8 = -45.47 1/s. Matching it gives the shipped model, whose dominant mode is +12.8.
     r = calibrate(friction_oscillator(), _spec(target={"frequency_hz": F_T, "growth_rate_per_s": -D_MODAL - SIGMA_T}), QUIET)
     assert r.status == "not_dominant" and r.calibrated_nominal is None
-    assert any(s.dominant_eigenvalue.real == pytest.approx(SIGMA_T, rel=1e-6) for s in r.solutions)
+    assert any(s.dominant_eigenvalue_per_s.real == pytest.approx(SIGMA_T, rel=1e-6) for s in r.solutions)
     assert r.uniqueness.startswith("One point") and "not_dominant" in r.uniqueness  # not "No solution"
 
 
@@ -176,12 +178,15 @@ def test_two_branches_at_fixed_friction_are_both_found_and_verified():
 
 
 def test_low_edge_variant_is_one_branch():
+    low_edge = dict(shipped_host("seed_tmd_variant"))  # the parameters of problems/seed_tmd_variant.yaml
+    d = low_edge["dx_N_s_per_m"]
+    assert low_edge["dy_N_s_per_m"] == d  # equal damping on both DOFs
     spec = _spec(
         free=[{"parameterisation": "stiffness_scale", "bounds": [0.1, 10.0]}, {"parameterisation": "ky_ratio", "bounds": [0.3, 3.0]}],
-        structural_damping={"dx_N_s_per_m": LOW_EDGE_D, "dy_N_s_per_m": LOW_EDGE_D},
+        structural_damping={"dx_N_s_per_m": d, "dy_N_s_per_m": d},
         multistart=12,
     )
-    r = calibrate(friction_oscillator(LOW_EDGE), spec, QUIET)
+    r = calibrate(friction_oscillator(low_edge), spec, QUIET)
     assert r.status == "ok" and len([s for s in r.solutions if s.status == "ok"]) == 2
     below = [s for s in r.solutions if s.window.side_of_crossing == "below_crossing"]
     assert len(below) == 1
@@ -275,4 +280,39 @@ def test_iteration_limit_is_failed_not_infeasible():
     r = calibrate(friction_oscillator(), _spec(max_iterations=2, multistart=3), QUIET)
     assert r.status == "failed" and r.calibrated_nominal is None
     assert "Maximum_Iterations_Exceeded" in r.message
-    assert r.best_reachable_growth_rate > SIGMA_T
+    assert r.best_reachable_growth_rate_per_s > SIGMA_T
+
+
+def test_results_pickle(shipped):
+    r = pickle.loads(pickle.dumps(shipped))
+    assert r == shipped and r.kind == "calibration"
+    assert r.calibrated_nominal == shipped.calibrated_nominal
+    w, w0 = r.solution.window, shipped.solution.window
+    assert np.array_equal(w.curve_r, w0.curve_r) and np.array_equal(w.curve_growth_rate_per_s, w0.curve_growth_rate_per_s)
+    assert np.array_equal(r.solution.eigenvalues, shipped.solution.eigenvalues)
+
+
+def test_renderer_summary_markdown_and_figure(shipped, tmp_path):
+    s = json.loads(json.dumps(render.summary(shipped), allow_nan=False))
+    sol = shipped.solution
+    assert s["target"]["growth_rate_per_s"] == SIGMA_T and s["growth_rate_per_s"] == sol.growth_rate_per_s
+    assert s["solutions"][0]["solver_status"] == sol.solver_status and s["starts"][0]["solver_status"]
+    assert s["window"]["peak_growth_rate_per_s"] == sol.window.peak_growth_rate_per_s
+    assert s["parameter_changes"]["kx_N_per_m"]["ratio"] == pytest.approx(sol.free_values["stiffness_scale"], rel=1e-12)
+    assert s["best_reachable_growth_rate_per_s"] is None
+    md = render.markdown(shipped, Figures(tmp_path / "fig"))
+    assert not md.startswith("#") and "## " not in md  # the body only: the heading is the pipeline's
+    assert "**Status: ok**" in md and "| growth rate [1/s] (LAPACK) |" in md
+    assert (tmp_path / "fig" / "calibration_windows.png").stat().st_size > 10_000
+    fig, ax = figure()
+    assert render.draw_windows(shipped, ax) is fig
+
+
+def test_renderer_of_a_failed_calibration(tmp_path):
+    r = calibrate(friction_oscillator(), _spec(max_iterations=2, multistart=3), QUIET)
+    assert pickle.loads(pickle.dumps(r)) == r
+    s = json.loads(json.dumps(render.summary(r), allow_nan=False))
+    assert s["status"] == "failed" and s["solutions"] == [] and s["window"] is None and s["solver_status"] is None
+    assert s["best_reachable_growth_rate_per_s"] == pytest.approx(r.best_reachable_growth_rate_per_s, rel=1e-12)
+    md = render.markdown(r, Figures(tmp_path / "fig"))
+    assert "Largest growth rate found" in md and not (tmp_path / "fig").exists()  # no solution: no figure

@@ -25,8 +25,13 @@ from tmd_design.certificates import (
     widest_stable_half_width,
 )
 from tmd_design.certificates.polynomial import chebyshev_nodes, check_root_free, hurwitz_degree_bound
-from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
-from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
+from tmd_design.core import TMD
+from tmd_design.models import friction_oscillator, with_tmds
+from tmd_design.report.render import certificates as render
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 W_REF = 2 * np.pi * 260.0
 KY = "ky_N_per_m"
@@ -38,8 +43,8 @@ LOW_EDGE = dict(LOW_EDGE)
 
 
 def tmd_model(host_values: dict, dof: str = "y", ratios: tuple[float, float, float] = (0.05, 1.0, 0.1)):
-    m, k, d = tmd_si(*ratios, 1.0, W_REF)
-    return with_tmds(friction_oscillator(host_values), [TMDAttachment("t", dof, m, k, d)])
+    tmd = TMD.from_ratios("t", dof, *ratios, 1.0, 260.0)  # host mass 1 kg, tuned against 260 Hz (W_REF)
+    return with_tmds(friction_oscillator(host_values), [tmd])
 
 
 def between_samples_design(d: float = 0.1, r_star: float = 1.015, delta: float = 0.01) -> tuple[dict, float]:
@@ -157,7 +162,7 @@ def test_rejects_design_unstable_only_between_samples():
     np.testing.assert_allclose(cert.hurwitz_determinant.roots, [1.010, 1.020], atol=1e-9)
     assert fam.spectral_abscissa(np.array([1.015]))[0] > 0  # really unstable inside
     dec = certified_decay_rate(model, KY, (0.7, 1.3), {}, 5.0)
-    assert not dec.certified and dec.decay_rate_1_per_s is None
+    assert not dec.certified and dec.decay_rate_per_s is None
 
 
 def test_decay_rate_matches_closed_form_proportional_damping():
@@ -175,7 +180,7 @@ def test_decay_rate_matches_closed_form_proportional_damping():
     ref = max(-opt.fun, growth(20 * iv[0]), growth(20 * iv[1]))
     dec = certified_decay_rate(model, KY, iv, {}, 5.0)
     assert dec.certified
-    assert dec.decay_rate_1_per_s == pytest.approx(-ref, rel=1e-6)
+    assert dec.decay_rate_per_s == pytest.approx(-ref, rel=1e-6)
 
 
 @pytest.mark.parametrize("dof,interval", [("y", (0.7, 1.1)), ("x", (0.7, 1.1)), ("y", (0.9, 1.1))])
@@ -189,8 +194,8 @@ def test_decay_rate_matches_20001_grid_on_tmd_design(dof, interval):
     rel = dec.grid_relative_difference
     assert abs(rel) < 1e-4
     assert rel > -1e-9
-    assert dec.decay_rate_1_per_s <= dec.upper_bound_1_per_s
-    json.dumps(dec.to_summary())
+    assert dec.decay_rate_per_s <= dec.upper_bound_per_s
+    json.dumps(render.summary_decay_rate(dec), allow_nan=False)
 
 
 def test_decay_rate_matches_grid_on_minimax_design_of_calibrated_host():
@@ -214,7 +219,7 @@ def test_unstable_and_neutral_designs_not_certified():
     cert = certify_interval(neutral, KY, (0.7, 1.3), {}, 5.0)
     assert not cert.certified
     dec = certified_decay_rate(neutral, KY, (0.7, 1.3), {}, 5.0)
-    assert not dec.certified and dec.decay_rate_1_per_s is None
+    assert not dec.certified and dec.decay_rate_per_s is None
 
 
 def test_low_edge_stable_interval_ends_where_grid_crosses_zero():
@@ -265,3 +270,18 @@ def test_certificate_is_fast_and_beats_grid():
     grid_decay_rate(fam, (0.7, 1.1), 20001)
     t_grid = time.perf_counter() - t0
     assert t_cert < t_grid
+
+
+def test_drift_named_or_given_as_drift():
+    """``ky_drift`` resolves to the model's drift target; a Drift is taken as is; only factors are allowed."""
+    from tmd_design.core import Drift
+
+    model = tmd_model(LOW_EDGE)
+    by_name = drift_family(model, KY, {}, W_REF)
+    for p in ("ky_drift", Drift(KY)):
+        fam = drift_family(model, p, {}, W_REF)
+        assert fam.parameter == KY and fam.drift == Drift(KY)
+        np.testing.assert_array_equal(fam.state_matrices(np.array([0.8, 1.2])), by_name.state_matrices(np.array([0.8, 1.2])))
+    assert certify_interval(model, "ky_drift", (0.7, 1.1), {}, W_REF).parameter == KY
+    with pytest.raises(ValueError, match="factor"):
+        drift_family(model, Drift(KY, "absolute"), {}, W_REF)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import pathlib
+import pickle
 
 import numpy as np
 import pytest
@@ -11,6 +12,7 @@ from scipy.integrate import solve_ivp
 
 from tmd_design.certificates import (
     NOT_A_PROOF,
+    CertificatesStudy,
     LMISettings,
     certified_decay_rate,
     drift_family,
@@ -20,9 +22,15 @@ from tmd_design.certificates import (
     widest_certified_interval,
     widest_stable_half_width,
 )
-from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.core import TMD
+from tmd_design.models import friction_oscillator, with_tmds
+from tmd_design.report import render as dispatch
+from tmd_design.report.figures import Figures
+from tmd_design.report.render import certificates as render
 from tmd_design.spec.certificates import CertificatesSpec
-from tmd_design.reference_hosts import LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 W_REF = 2 * np.pi * 260.0
 KY = "ky_N_per_m"
@@ -32,8 +40,8 @@ SEED_DAMPED = {"mu": 0.2, "dx_N_s_per_m": 0.1, "dy_N_s_per_m": 0.1}
 
 @pytest.fixture(scope="module")
 def low_tmd():
-    m, k, d = tmd_si(0.05, 1.0, 0.1, 1.0, W_REF)
-    return with_tmds(friction_oscillator(LOW_EDGE), [TMDAttachment("t", "y", m, k, d)])
+    tmd = TMD.from_ratios("t", "y", 0.05, 1.0, 0.1, 1.0, 260.0)  # host mass 1 kg, tuned against 260 Hz (W_REF)
+    return with_tmds(friction_oscillator(LOW_EDGE), [tmd])
 
 
 def test_point_interval_recovers_frozen_decay_rate(low_tmd):
@@ -64,14 +72,14 @@ def test_lmi_bounded_by_frozen_time(low_tmd):
     L = widest_certified_interval(low_tmd, KY, iv, {}, W_REF, settings=LMISettings(width_tolerance=5e-3))
     frozen = certified_decay_rate(low_tmd, KY, iv, {}, W_REF)
     assert L.interval_certified
-    assert 0 < L.interval_decay_rate_1_per_s <= frozen.decay_rate_1_per_s * (1 + 1e-9)
+    assert 0 < L.interval_decay_rate_per_s <= frozen.decay_rate_per_s * (1 + 1e-9)
     fam = drift_family(low_tmd, KY, {}, W_REF)
     r = np.linspace(*L.widest_interval, 201)
     assert fam.spectral_abscissa(r).max() < 0  # arbitrary-variation interval is frozen-stable too
     # arbitrary variation certified only inside the frozen-time stable interval (up to the LMI's width tolerance)
     assert 0 < L.widest_half_width <= widest_stable_half_width(fam, tolerance=1e-6) + 5e-3
-    summ = L.to_summary()
-    json.dumps(summ)
+    summ = render.summary_lmi(L)
+    json.dumps(summ, allow_nan=False)
     assert summ["solver"] == "CLARABEL" and summ["note"] == NOT_A_PROOF
     assert sum(summ["status_counts"].values()) == summ["n_solves"] == len(L.solves)
 
@@ -102,7 +110,7 @@ def test_seed_lmi_failure_is_genuine_parametric_resonance():
     assert _floquet_radius(A0, A1, 0.3, 2.0) > 1.05
     w = L.widest_half_width
     assert w is not None and 0.01 < w < 0.3
-    beta = L.widest_decay_rate_1_per_s / 5.0
+    beta = L.widest_decay_rate_per_s / 5.0
     rho = _floquet_radius(A0, A1, 0.98 * w, 2.0)
     # V = z'Pz decays like exp(-2 beta tau): |z| <= sqrt(cond P) exp(-beta T) |z0|, with the
     # spectral radius of M^k bounded accordingly; one period suffices for rho < 1 here.
@@ -118,28 +126,67 @@ def test_refuses_non_affine_state_matrix():
         widest_certified_interval(model, "alpha_deg", (0.9, 1.1), {}, 5.0)
 
 
-def test_run_certificates_summary_and_report(low_tmd, tmp_path: pathlib.Path):
-    spec = CertificatesSpec(interval=(0.9, 1.1), grid_points=2001, lmi={"width_tolerance": 1e-2})
-    res = run_certificates(low_tmd, spec, {}, W_REF)
-    summ = res.to_summary()
-    json.dumps(summ)
+@pytest.fixture(scope="module")
+def run_result(low_tmd):
+    spec = CertificatesSpec(range=(0.9, 1.1), grid_points=2001, lmi={"width_tolerance": 1e-2})
+    return run_certificates(low_tmd, spec, {}, W_REF)
+
+
+def test_run_certificates_summary_and_report(run_result, tmp_path: pathlib.Path):
+    res = run_result
+    summ = render.summary(res)
+    json.dumps(summ, allow_nan=False)
     assert summ["frozen_time"]["certified"]
     assert summ["arbitrary_variation"]["solver"] == "CLARABEL"
     assert summ["arbitrary_variation"]["status_counts"]
-    md = res.report_markdown(tmp_path / "fig", "fig")
+    md = render.markdown(res, Figures(tmp_path / "fig", "fig"))
     assert (tmp_path / "fig" / "certificates.png").stat().st_size > 1000
     assert "fig/certificates.png" in md and "not a proof of instability" in md
 
 
+def test_results_pickle(run_result):
+    """Results are plain data: they pickle, and the copy renders the same summary."""
+    study = CertificatesStudy((("t", run_result),))
+    for obj in (run_result, study, run_result.frozen, run_result.lmi, run_result.frozen.grid):
+        pickle.loads(pickle.dumps(obj))
+    copy = pickle.loads(pickle.dumps(study))
+    assert json.dumps(dispatch.summary(copy), allow_nan=False) == json.dumps(dispatch.summary(study), allow_nan=False)
+    np.testing.assert_array_equal(copy.get("t").frozen.grid.spectral_abscissa_per_s,
+                                  run_result.frozen.grid.spectral_abscissa_per_s)
+
+
+def test_stage_renderer_writes_figures(run_result, tmp_path: pathlib.Path):
+    """The stage result: summary keyed by design (schema 2 names), Markdown linking existing figures."""
+    study = CertificatesStudy((("a", run_result), ("b", run_result)))
+    summ = dispatch.summary(study)
+    json.dumps(summ, allow_nan=False)
+    assert list(summ) == ["a", "b"]
+    frozen, arb = summ["a"]["frozen_time"], summ["a"]["arbitrary_variation"]
+    assert frozen["certified"] and frozen["decay_rate_per_s"] == run_result.frozen.decay_rate_per_s
+    assert frozen["interval_factor"] == [0.9, 1.1] and "grid" in frozen
+    assert {"widest_interval_factor", "widest_decay_rate_per_s", "reference_omega_rad_per_s"} <= set(arb)
+    assert "certificate_time_s" in summ["a"] and "solve_time_s" in arb["solves"][0]
+    figures = Figures(tmp_path / "figures")
+    md = dispatch.markdown(study, figures)
+    assert not md.startswith("## ") and "### Certificates: a" in md and "### Certificates: b" in md
+    for stem in ("certificates_a", "certificates_b"):
+        assert f"(figures/{stem}.png)" in md
+        assert (tmp_path / "figures" / f"{stem}.png").stat().st_size > 1000
+    fig = render.draw_certificate(run_result)
+    assert fig.axes and fig.axes[0].get_lines()
+
+
 def test_spec_validation():
     s = CertificatesSpec()
-    assert s.interval == (0.7, 1.3) and s.lmi.solver == "CLARABEL" and s.grid_points == 20001
+    assert s.range == (0.7, 1.3) and s.parameter == "ky_drift" and s.lmi.solver == "CLARABEL" and s.grid_points == 20001
     with pytest.raises(ValueError):
         CertificatesSpec(unknown=1)
+    with pytest.raises(ValueError):  # the schema-1 name
+        CertificatesSpec(interval=(0.7, 1.3))
     with pytest.raises(ValueError):
-        CertificatesSpec(interval=(1.3, 0.7))
+        CertificatesSpec(range=(1.3, 0.7))
     with pytest.raises(ValueError):
-        CertificatesSpec(interval=(-0.1, 1.3))
+        CertificatesSpec(range=(-0.1, 1.3))
     with pytest.raises(ValueError):
         CertificatesSpec(lmi={"solver": "SCS"})
     with pytest.raises(ValueError):

@@ -17,7 +17,9 @@ from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_t
 from tmd_design.progress import RunOptions
 from tmd_design.spec.claims import ClaimsSpec
 from tmd_design.stability import spectral_abscissa
-from tmd_design.reference_hosts import LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 QUIET = RunOptions(quiet=True)
 

@@ -15,10 +15,13 @@ from tmd_design.montecarlo import run_monte_carlo
 from tmd_design.parameters import ParameterSpace
 from tmd_design.progress import RunOptions
 from tmd_design.recipe import ModelRecipe, recipe_from_space
+from tmd_design.report.render import monte_carlo as render
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
 from tmd_design.stability import neutral_tolerance, spectral_abscissa
-from tmd_design.reference_hosts import HIGH_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
 
 QUIET = RunOptions(quiet=True)
 # Calibrated brake-moan host (contract): seed ratios 11:20:10 times s = 130154.097, 1 % damping at 260 Hz.
@@ -28,7 +31,7 @@ TMD = TMDSpec(mass_ratio=0.05, tuning_ratio=1.0, damping_ratio=0.1, reference_fr
 
 @pytest.fixture(scope="module")
 def moan_space() -> ParameterSpace:
-    return attach(friction_oscillator(CALIBRATED), [TMD], "ky_N_per_m")
+    return attach(friction_oscillator(CALIBRATED), [TMD])
 
 
 @pytest.fixture(scope="module")
@@ -57,11 +60,11 @@ def _matrix_space() -> ParameterSpace:
     K_f = np.zeros((n, n))
     K_f[0, 1] = 1.0
     return attach(matrix_model(M, D, K_s, K_f, mu=0.3, dof_names=["a", "b", "c"]),
-                  [TMDSpec(name="t1", dof="b", m_kg=0.1, k_N_per_m=0.4, d_N_s_per_m=0.02)], "stiffness_scale")
+                  [TMDSpec(name="t1", dof="b", m_kg=0.1, k_N_per_m=0.4, d_N_s_per_m=0.02)])
 
 
 @pytest.mark.parametrize("make", [
-    lambda: attach(friction_oscillator(CALIBRATED), [TMD], "ky_N_per_m"),
+    lambda: attach(friction_oscillator(CALIBRATED), [TMD]),
     lambda: ParameterSpace(friction_oscillator({"kn_N_per_m": 5.0, "mu": 0.2}, "contact")),
     _matrix_space,
 ])
@@ -83,7 +86,7 @@ def test_recipe_rejects_unknown_families():
     base = friction_oscillator()
     from dataclasses import replace
     with pytest.raises(ValueError, match="cannot make a recipe"):
-        recipe_from_space(ParameterSpace(replace(base, name="custom")))
+        recipe_from_space(ParameterSpace(replace(base, family="custom")))
     with pytest.raises(ValueError, match="unknown model family"):
         ModelRecipe("fem", ()).build()
 
@@ -121,7 +124,7 @@ def test_batches_are_identical_on_every_executor(moan_space, executors):
 
 def test_monte_carlo_is_identical_on_every_executor(moan_space, executors, cluster):
     spec = MonteCarloSpec.model_validate({
-        "kind": "monte_carlo", "name": "scatter", "samples": 3000, "seed": 1, "chunk_size": 500,
+        "kind": "monte_carlo", "name": "scatter", "samples": 3000, "random_seed": 1, "chunk_size": 500,
         "parameters": [
             {"parameter": "ky_drift", "distribution": "uniform", "low": 0.7, "high": 1.3},
             {"parameter": "mu", "distribution": "normal", "mean": 0.37, "std": 0.03},
@@ -138,9 +141,9 @@ def test_monte_carlo_is_identical_on_every_executor(moan_space, executors, clust
     results["dask address"] = run_monte_carlo(moan_space, by_address, QUIET, host_space=host)
     assert results["dask address"].run["executor"]["kind"] == "dask"
     ref = results["serial"]
-    ref_summary = {k: v for k, v in ref.to_summary().items() if k != "run"}
+    ref_summary = {k: v for k, v in render.summary(ref).items() if k != "run"}
     for name, r in results.items():
-        assert {k: v for k, v in r.to_summary().items() if k != "run"} == ref_summary, name
+        assert {k: v for k, v in render.summary(r).items() if k != "run"} == ref_summary, name
         for a, b in zip(r.designs, ref.designs):
-            assert np.array_equal(a.spectral_abscissa, b.spectral_abscissa), name
+            assert np.array_equal(a.spectral_abscissa_per_s, b.spectral_abscissa_per_s), name
     assert ref.design("no TMD").n_valid == 3000

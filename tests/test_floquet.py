@@ -12,7 +12,9 @@ from tmd_design.floquet import FloquetSolver, floquet, floquet_map
 from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions
 from tmd_design.stability import spectral_abscissa
-from tmd_design.reference_hosts import LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 EDGE = dict(LOW_EDGE)  # contract, issue 10: growth 12.8 1/s at 260 Hz
 

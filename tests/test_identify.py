@@ -16,6 +16,7 @@ import importlib.util
 import json
 import math
 import pathlib
+import pickle
 import struct
 
 import numpy as np
@@ -31,6 +32,9 @@ from tmd_design.identify import (
     identify_source,
     load_signal,
 )
+from tmd_design.identify.result import identification_result
+from tmd_design.report.figures import Figures
+from tmd_design.report.render import identification as render
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 DATA = ROOT / "problems" / "data"
@@ -62,10 +66,10 @@ def test_recovers_growing_mode_at_20db_with_second_mode_and_offset(seed):
     m = identify_signal(t, x)
     assert m.growing
     assert abs(m.frequency_hz - F_TRUE) < 1e-3 * F_TRUE  # issue: 0.1 %
-    assert abs(m.growth_rate - G_TRUE) < 0.05 * G_TRUE  # issue: 5 %
+    assert abs(m.growth_rate_per_s - G_TRUE) < 0.05 * G_TRUE  # issue: 5 %
     # The standard error covers the error (4 sigma: fails with probability ~1e-4 per seed if honest).
     assert abs(m.frequency_hz - F_TRUE) < 4 * m.frequency_std_hz
-    assert abs(m.growth_rate - G_TRUE) < 4 * m.growth_rate_std
+    assert abs(m.growth_rate_per_s - G_TRUE) < 4 * m.growth_rate_std_per_s
     # The second (decaying) mode and the offset are in the model, not absorbed by the dominant one.
     f_all = [f for f, _, _ in m.all_modes]
     k = int(np.argmin(np.abs(np.array(f_all) - 410.0)))
@@ -92,7 +96,7 @@ def test_standard_error_matches_cramer_rao_bound():
     crb = noise_std**2 * np.linalg.inv(J.T @ J)
     crb_sigma, crb_f = math.sqrt(crb[0, 0]), math.sqrt(crb[1, 1]) / (2 * np.pi)
     # Measured on this machine: CRB 0.037 1/s and 0.0059 Hz; reported within ~10 %.
-    assert 0.7 < m.growth_rate_std / crb_sigma < 1.4
+    assert 0.7 < m.growth_rate_std_per_s / crb_sigma < 1.4
     assert 0.7 < m.frequency_std_hz / crb_f < 1.4
 
 
@@ -102,8 +106,8 @@ def test_noise_free_signal_poles_exact_through_decimation():
     m = identify_signal(t, x)
     assert m.analysis_rate_hz < FS  # decimation did happen
     assert abs(m.frequency_hz - F_TRUE) < 1e-7 * F_TRUE
-    assert abs(m.growth_rate - G_TRUE) < 1e-6 * G_TRUE
-    assert m.growth_rate_std < 1e-6
+    assert abs(m.growth_rate_per_s - G_TRUE) < 1e-6 * G_TRUE
+    assert m.growth_rate_std_per_s < 1e-6
 
 
 def test_no_growing_mode_reports_least_damped():
@@ -113,15 +117,15 @@ def test_no_growing_mode_reports_least_damped():
     x = modal + 0.3 + math.sqrt(np.mean(modal**2) / 100) * rng.standard_normal(t.size)
     m = identify_signal(FS, x)
     assert not m.growing
-    assert abs(m.frequency_hz - 260.0) < 0.26 and abs(m.growth_rate + 5.0) < 0.25
+    assert abs(m.frequency_hz - 260.0) < 0.26 and abs(m.growth_rate_per_s + 5.0) < 0.25
     assert m.damping_ratio_classical > 0
 
 
 def test_window_restricts_samples():
     t, x, _ = moan(2)
     m = identify_signal(t, x, t_start_s=0.2, t_end_s=0.45)
-    assert m.window[0] == pytest.approx(0.2, abs=1e-4) and m.window[1] == pytest.approx(0.45, abs=1e-4)
-    assert abs(m.growth_rate - G_TRUE) < 0.05 * G_TRUE
+    assert m.window_s[0] == pytest.approx(0.2, abs=1e-4) and m.window_s[1] == pytest.approx(0.45, abs=1e-4)
+    assert abs(m.growth_rate_per_s - G_TRUE) < 0.05 * G_TRUE
 
 
 # --------------------------------------------------------------------------------------------------
@@ -150,8 +154,8 @@ def test_shipped_csv_is_what_the_script_makes():
 def test_shipped_file_identifies_260hz_12p8(path):
     m = identify_file(path)
     assert abs(m.frequency_hz - F_TRUE) < 1e-3 * F_TRUE
-    assert abs(m.growth_rate - G_TRUE) < 0.05 * G_TRUE
-    assert abs(m.growth_rate - G_TRUE) < 4 * m.growth_rate_std
+    assert abs(m.growth_rate_per_s - G_TRUE) < 0.05 * G_TRUE
+    assert abs(m.growth_rate_per_s - G_TRUE) < 4 * m.growth_rate_std_per_s
     assert m.source == str(path)
 
 
@@ -185,7 +189,7 @@ def test_int16_stereo_wav(tmp_path):
     wavfile.write(p, 10_000, pcm)
     m = identify_file(p, channel=1)
     assert m.channel == "1"
-    assert abs(m.frequency_hz - F_TRUE) < 1e-3 * F_TRUE and abs(m.growth_rate - G_TRUE) < 0.05 * G_TRUE
+    assert abs(m.frequency_hz - F_TRUE) < 1e-3 * F_TRUE and abs(m.growth_rate_per_s - G_TRUE) < 0.05 * G_TRUE
 
 
 # --------------------------------------------------------------------------------------------------
@@ -246,9 +250,58 @@ def test_non_numeric_and_wrong_format(tmp_path):
 def test_summary_and_report(tmp_path):
     m = identify_file(CSV)
     assert isinstance(m, IdentifiedMode)
-    s = json.loads(json.dumps(m.to_summary(), allow_nan=False))
+    s = json.loads(json.dumps(render.summary(m), allow_nan=False))
     assert s["frequency_hz"] == pytest.approx(m.frequency_hz) and s["growing"] is True
     assert len(s["all_modes"]) == len(m.all_modes) == 2
-    md = m.report_markdown(tmp_path / "fig", "fig")
+    md = render.markdown(m, Figures(tmp_path / "fig", "fig"))
     assert "fig/identification.png" in md
     assert (tmp_path / "fig" / "identification.png").stat().st_size > 10_000
+
+
+def test_results_pickle_and_stage_result_renders(tmp_path):
+    m = identify_file(CSV)
+    m2 = pickle.loads(pickle.dumps(m))
+    assert m2 == m and np.array_equal(m2.x, m.x) and np.array_equal(m2.spectrum, m.spectrum)
+    # The figure data are computed by the identification, not by the renderer.
+    assert m.dominant_envelope.shape == m.t_s.shape and m.spectrum_hz.shape == m.spectrum.shape
+    assert m.spectrum_hz[-1] <= m.sample_rate_hz / 2
+    # Two signals, compared with an explicit target: one figure per signal, one comparison per mode.
+    r = identification_result((m, identify_file(WAV)), F_TRUE, G_TRUE)
+    r2 = pickle.loads(pickle.dumps(r))
+    assert r2 == r and r.kind == "identification"
+    s = json.loads(json.dumps(render.summary(r), allow_nan=False))
+    assert [c["source"] for c in s["target_comparison"]] == [str(CSV), str(WAV)]
+    c = s["target_comparison"][0]
+    assert c["growth_rate_difference_per_s"] == pytest.approx(m.growth_rate_per_s - G_TRUE, rel=1e-12)
+    assert c["growth_rate_difference_in_std"] == pytest.approx(abs(m.growth_rate_per_s - G_TRUE) / m.growth_rate_std_per_s)
+    assert c["consistent"] is True
+    md = render.markdown(r, Figures(tmp_path / "fig"))
+    assert "## " not in md.replace("### ", "")  # the heading is the pipeline's
+    assert "### Signal `brake_moan_260hz.csv`" in md and "figures/identification_1.png" in md
+    assert "consistent with the calibration target" in md
+    for stem in ("identification", "identification_1"):
+        assert (tmp_path / "fig" / f"{stem}.png").stat().st_size > 10_000
+    # No target: no comparison.
+    assert render.summary(identification_result((m,)))["target_comparison"] == []
+
+
+def test_draw_functions_use_given_axes():
+    from tmd_design.report.figures import figure
+
+    m = identify_file(CSV)
+    fig, axes = figure(2, 2)
+    assert render.draw_identification(m, axes) is fig
+    for draw in (render.draw_signal, render.draw_envelope, render.draw_spectrum, render.draw_poles):
+        assert draw(m).axes  # a new figure when no axes are given
+
+
+def test_identify_command_writes_report(tmp_path):
+    from tmd_design.identify_cli import main_identify
+
+    out = tmp_path / "out"
+    assert main_identify([str(CSV), "--out", str(out), "--quiet"]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["identification"]["growth_rate_per_s"] == pytest.approx(identify_file(CSV).growth_rate_per_s, rel=1e-12)
+    md = (out / "report.md").read_text()
+    assert md.startswith("# Identification: brake_moan_260hz.csv\n\n## Mode identified from the signal")
+    assert "(./identification.png)" in md and (out / "identification.png").stat().st_size > 10_000

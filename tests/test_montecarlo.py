@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import pickle
 from pathlib import Path
 
 import numpy as np
@@ -13,13 +14,18 @@ from scipy.stats import beta, spearmanr
 
 from tmd_design.build import attach
 from tmd_design.models import friction_oscillator
-from tmd_design.montecarlo import (NO_TMD, clopper_pearson_interval, design_value, draw, run_monte_carlo,
-                                   wilson_interval)
+from tmd_design.montecarlo import (NO_TMD, clopper_pearson_interval, correlation_matrix, design_value, draw,
+                                   run_monte_carlo, wilson_interval)
+from tmd_design.montecarlo.stage import MonteCarloStudies
 from tmd_design.parameters import ParameterSpace
 from tmd_design.progress import RunOptions
+from tmd_design.report.figures import Figures
+from tmd_design.report.render import monte_carlo as render
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
-from tmd_design.reference_hosts import LOW_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 QUIET = RunOptions(quiet=True)
 # Exact unstable k_y window of the undamped seed model at mu = 0.5 (contract, discriminant of the
@@ -36,7 +42,7 @@ def mc(**kw) -> MonteCarloSpec:
 
 
 def ky_window_spec(samples: int, seed: int = 1) -> MonteCarloSpec:
-    return mc(samples=samples, seed=seed, set={"mu": 0.5},
+    return mc(samples=samples, random_seed=seed, set={"mu": 0.5},
               parameters=[{"parameter": "ky_N_per_m", "distribution": "uniform", "low": 0.0, "high": 30.0}])
 
 
@@ -44,7 +50,7 @@ def ky_window_spec(samples: int, seed: int = 1) -> MonteCarloSpec:
 def edge_spaces():
     host = friction_oscillator(EDGE)
     tmd = TMDSpec(mass_ratio=0.05, tuning_ratio=1.0, damping_ratio=0.1, reference_frequency_hz=260.0)
-    return attach(host, [tmd], "ky_N_per_m"), ParameterSpace(host)
+    return attach(host, [tmd]), ParameterSpace(host)
 
 
 def test_exact_probability_of_the_ky_window(seed_space):
@@ -60,8 +66,8 @@ def test_exact_probability_of_the_ky_window(seed_space):
     assert lo < P_EXACT < hi
     assert abs(d.p_unstable - P_EXACT) < 4 * np.sqrt(P_EXACT * (1 - P_EXACT) / 4000)
     # Neutral (stable, undamped) samples are reported as sigma = 0 exactly.
-    assert np.all(d.spectral_abscissa[~inside] == 0.0)
-    assert np.all(d.spectral_abscissa[inside] > 0.0)
+    assert np.all(d.spectral_abscissa_per_s[~inside] == 0.0)
+    assert np.all(d.spectral_abscissa_per_s[inside] > 0.0)
 
 
 def test_interval_shrinks_like_one_over_sqrt_n(seed_space):
@@ -95,7 +101,7 @@ def test_correlation_and_marginals_are_honoured():
         {"parameter": "kx_N_per_m", "distribution": "normal", "mean": 11.0, "std": 2.0},
         {"parameter": "ky_N_per_m", "distribution": "normal", "mean": 20.0, "std": 1.0},
     ], correlation=R.tolist()).parameters
-    s = draw(dists, n, seed=7, correlation=R)
+    s = draw(dists, n, random_seed=7, correlation=R)
     # Normal marginals: Pearson correlation = R; sampling error ~ (1 - r^2) / sqrt(N) < 0.005.
     assert np.corrcoef(s.values.T) == pytest.approx(R, abs=0.02)
     sd = np.array([0.03, 2.0, 1.0])
@@ -109,7 +115,7 @@ def test_correlation_and_marginals_are_honoured():
         {"parameter": "m_kg", "distribution": "lognormal", "mean": 1.0, "std": 0.1},
     ]).parameters
     R2 = np.array([[1.0, 0.7, 0.0], [0.7, 1.0, 0.0], [0.0, 0.0, 1.0]])
-    u = draw(d2, n, seed=8, correlation=R2).values
+    u = draw(d2, n, random_seed=8, correlation=R2).values
     assert spearmanr(u[:, 0], u[:, 1]).statistic == pytest.approx(6 / np.pi * np.arcsin(0.35), abs=0.01)
     assert u[:, 0].min() >= 0.7 and u[:, 0].max() <= 1.3
     assert np.all(u[:, 2] > 0)
@@ -126,7 +132,7 @@ def test_samples_are_fixed_by_the_seed_and_nested():
 
 def test_influence_signs_on_the_brake_moan_host(edge_spaces):
     _, host = edge_spaces
-    spec = mc(samples=4000, seed=2, parameters=[
+    spec = mc(samples=4000, random_seed=2, parameters=[
         {"parameter": "mu", "distribution": "normal", "mean": 0.1588, "std": 0.01},
         {"parameter": "ky_drift", "distribution": "uniform", "low": 0.95, "high": 1.05},
     ])
@@ -144,7 +150,7 @@ def test_influence_signs_on_the_brake_moan_host(edge_spaces):
 def test_designs_against_no_tmd_on_the_brake_moan_host(edge_spaces, tmp_path):
     space, host = edge_spaces
     dh = {"tmd1_tuning_ratio": 1 / 1.05, "tmd1_damping_ratio": float(np.sqrt(3 * 0.05 / (8 * 1.05**3)))}
-    spec = mc(samples=3000, seed=4, parameters=[
+    spec = mc(samples=3000, random_seed=4, parameters=[
         {"parameter": "ky_drift", "distribution": "uniform", "low": 0.9, "high": 1.1},
         {"parameter": "mu", "distribution": "normal", "mean": 0.1588, "std": 0.01},
         {"parameter": "tmd1_tuning_ratio", "distribution": "normal", "mean": 1.0, "std": 0.02, "relative": True},
@@ -152,18 +158,18 @@ def test_designs_against_no_tmd_on_the_brake_moan_host(edge_spaces, tmp_path):
     r = run_monte_carlo(space, spec, QUIET, designs={"seed TMD": {}, "den Hartog": dh}, host_space=host)
     no = r.design(NO_TMD)
     # Contract: the bare host grows at 12.8 1/s at the nominal point.
-    assert no.nominal_spectral_abscissa == pytest.approx(12.8, abs=1e-4)
+    assert no.nominal_spectral_abscissa_per_s == pytest.approx(12.8, abs=1e-4)
     assert no.parameters == ("ky_drift", "mu")  # the TMD's tuning does not apply to the bare host
     seed = r.design("seed TMD")
-    assert seed.nominal_spectral_abscissa < 0
+    assert seed.nominal_spectral_abscissa_per_s < 0
     assert seed.p_unstable < no.p_unstable
     # Relative scatter: each design's tuning is scattered around its own value.
     assert design_value(space, "tmd1_tuning_ratio", dh) == pytest.approx(1 / 1.05, rel=1e-12)
     assert design_value(space, "tmd1_tuning_ratio", {}) == pytest.approx(1.0, rel=1e-12)
-    s = r.to_summary()
+    s = render.summary(r)
     json.dumps(s, allow_nan=False)
     assert [d["name"] for d in s["designs"]] == ["seed TMD", "den Hartog", NO_TMD]
-    md = r.report_markdown(tmp_path, "fig")
+    md = render.markdown(r, Figures(tmp_path))
     assert "P(unstable)" in md and "Wilson" in md
     assert (tmp_path / "t_mc_histogram.png").stat().st_size > 0
     assert (tmp_path / "t_mc_influence.png").stat().st_size > 0
@@ -174,7 +180,7 @@ def test_yaml_example_parses():
     kind: monte_carlo
     name: scatter
     samples: 20000
-    seed: 1
+    random_seed: 1
     parameters:
       - {parameter: ky_drift, distribution: uniform, low: 0.7, high: 1.3}
       - {parameter: mu, distribution: normal, mean: 0.37, std: 0.03}
@@ -184,7 +190,7 @@ def test_yaml_example_parses():
     """
     s = MonteCarloSpec.model_validate(yaml.safe_load(text))
     assert s.samples == 20000 and s.executor.workers == 2
-    assert s.correlation_matrix()[0, 1] == 0.3
+    assert correlation_matrix(s)[0, 1] == 0.3
 
 
 P1 = {"parameter": "mu", "distribution": "normal", "mean": 0.37, "std": 0.03}
@@ -238,7 +244,7 @@ def test_runs_from_yaml_on_the_brake_moan_design():
       kind: monte_carlo
       name: scatter
       samples: 2000
-      seed: 1
+      random_seed: 1
       parameters:
         - {{parameter: ky_drift, distribution: uniform, low: 0.9, high: 1.1}}
         - {{parameter: mu, distribution: normal, mean: 0.1588, std: 0.01}}
@@ -250,7 +256,7 @@ def test_runs_from_yaml_on_the_brake_moan_design():
     doc = yaml.safe_load(text)
     model = TypeAdapter(ModelSpec).validate_python(doc["model"])
     space = build_space(model, Path("."))
-    host = ParameterSpace(build_host(model, Path("."))[0])
+    host = ParameterSpace(build_host(model, Path(".")))
     spec = MonteCarloSpec.model_validate(doc["study"])
     r = run_monte_carlo(space, spec, QUIET, host_space=host)
     assert r.run["executor"] == {"kind": "processes", "workers": 2}
@@ -260,7 +266,7 @@ def test_runs_from_yaml_on_the_brake_moan_design():
         assert d.interval == clopper_pearson_interval(d.n_unstable, d.n_valid)
         assert d.interval[0] <= d.p_unstable <= d.interval[1]
     # The TMD tuned to 260 Hz stabilises the nominal point (contract, issue 10) and lowers P(unstable).
-    assert tmd.nominal_spectral_abscissa < 0 < bare.nominal_spectral_abscissa
+    assert tmd.nominal_spectral_abscissa_per_s < 0 < bare.nominal_spectral_abscissa_per_s
     assert tmd.p_unstable < bare.p_unstable
 
 
@@ -271,19 +277,54 @@ def test_samples_without_finite_eigenvalues_count_neither_way(seed_space, tmp_pa
     bad, good = r.design("massless"), r.design("unit mass")
     assert bad.n_valid == 0 and np.isnan(bad.p_unstable) and bad.influence == ()
     assert good.n_valid == 200
-    s = r.to_summary()
+    s = render.summary(r)
     json.dumps(s, allow_nan=False)
     assert s["designs"][0]["p_unstable"] is None
-    assert "massless" in r.report_markdown(tmp_path, "fig")
+    assert "massless" in render.markdown(r, Figures(tmp_path))
 
 
 def test_a_design_on_another_model_shares_the_samples(edge_spaces):
     space, host = edge_spaces
-    spec = mc(samples=1500, seed=9, parameters=[
+    spec = mc(samples=1500, random_seed=9, parameters=[
         {"parameter": "ky_drift", "distribution": "uniform", "low": 0.9, "high": 1.1},
         {"parameter": "tmd1_damping_ratio", "distribution": "lognormal", "mean": 1.0, "std": 0.2, "relative": True},
     ])
     r = run_monte_carlo(space, spec, QUIET, designs={"seed TMD": {}, "bare": (host, {})}, host_space=host)
     # The bare host given as a design equals the automatic "no TMD" design sample for sample.
-    assert np.array_equal(r.design("bare").spectral_abscissa, r.design(NO_TMD).spectral_abscissa)
+    assert np.array_equal(r.design("bare").spectral_abscissa_per_s, r.design(NO_TMD).spectral_abscissa_per_s)
     assert r.design("bare").parameters == ("ky_drift",)
+
+
+def test_results_pickle_and_the_stage_renders(edge_spaces, tmp_path):
+    space, host = edge_spaces
+    spec = mc(samples=500, random_seed=5, parameters=[
+        {"parameter": "ky_drift", "distribution": "uniform", "low": 0.9, "high": 1.1},
+        {"parameter": "tmd1_damping_ratio", "distribution": "lognormal", "mean": 1.0, "std": 0.2, "relative": True},
+    ])
+    r = run_monte_carlo(space, spec, QUIET, host_space=host)
+    stage = MonteCarloStudies((r,))
+    back = pickle.loads(pickle.dumps(stage))
+    got, want = back.results[0], r
+    assert got.random_seed == 5 and got.run == want.run
+    for a, b in zip(got.designs, want.designs):
+        assert np.array_equal(a.spectral_abscissa_per_s, b.spectral_abscissa_per_s)
+        assert a.influence == b.influence and a.distribution_per_s == b.distribution_per_s
+    # The stage renders as a list of its studies (summary.json key ``monte_carlo``), schema-2 names.
+    s = json.loads(json.dumps(render.summary(stage), allow_nan=False))
+    assert isinstance(s, list) and [x["name"] for x in s] == ["t"]
+    assert s[0]["random_seed"] == 5 and "seed" not in s[0]
+    d = s[0]["designs"][0]
+    assert d["nominal_spectral_abscissa_per_s"] == pytest.approx(r.designs[0].nominal_spectral_abscissa_per_s)
+    assert d["spectral_abscissa_per_s"]["q50"] == pytest.approx(
+        np.median(r.designs[0].valid_spectral_abscissa_per_s), rel=1e-12)
+    md = render.markdown(stage, Figures(tmp_path / "figures"))
+    assert not md.lstrip().startswith("## ") and "### Monte Carlo `t`" in md
+    assert "](figures/t_mc_histogram.png)" in md and "](figures/t_mc_influence.png)" in md
+    for name in ("t_mc_histogram.png", "t_mc_influence.png"):
+        assert (tmp_path / "figures" / name).stat().st_size > 1000
+    # draw_* draw on given axes.
+    from tmd_design.report.figures import figure
+    fig, ax = figure()
+    assert render.draw_histograms(r, ax) is fig
+    fig2, axes = figure(1, 2)
+    assert render.draw_influence(r, axes) is fig2

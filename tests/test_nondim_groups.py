@@ -28,7 +28,9 @@ from tmd_design.nondim import (
 )
 from tmd_design.models import state_matrix
 from tmd_design.progress import RunOptions
-from tmd_design.reference_hosts import HIGH_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
 
 QUIET = RunOptions(quiet=True)
 SEED = dict(m_kg=1.0, kx_N_per_m=11.0, ky_N_per_m=20.0, kc_N_per_m=10.0, alpha_deg=45.0)

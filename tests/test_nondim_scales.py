@@ -21,7 +21,9 @@ from tmd_design.nondim import (
 )
 from tmd_design.stability import spectral_abscissa
 from tmd_design.stability import spectrum_distance
-from tmd_design.reference_hosts import HIGH_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
 
 # Calibrated brake-moan host (contract, issue 3): seed ratios 11:20:10 scaled, 1 % damping at 260 Hz.
 CALIBRATED = dict(HIGH_EDGE)

@@ -12,7 +12,9 @@ from tmd_design.models import TMDAttachment
 from tmd_design.nondim import run_nondimensional
 from tmd_design.progress import RunOptions
 from tmd_design.spec.nondim import NondimensionalSpec
-from tmd_design.reference_hosts import HIGH_EDGE
+from tmd_design.seed_study.hosts import shipped_host
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
 
 CALIBRATED = dict(HIGH_EDGE)
 W = 2 * np.pi * 260.0

@@ -11,9 +11,11 @@ import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.core import TMD, tmd_si
+from tmd_design.models import friction_oscillator, with_tmds
+from tmd_design.report.render import time_domain as render
+from tmd_design.seed_study.hosts import shipped_host
 from tmd_design.stability import spectral_abscissa
-from tmd_design.reference_hosts import HIGH_EDGE, LOW_EDGE
 from tmd_design.timedomain import (
     IntegratorOptions,
     ParameterVariation,
@@ -23,6 +25,9 @@ from tmd_design.timedomain import (
     envelope,
     simulate,
 )
+
+HIGH_EDGE = shipped_host("brake_moan_260hz")
+LOW_EDGE = shipped_host("seed_tmd_variant")
 
 # Calibrated brake-moan host (contract: fsolve calibration, dominant eigenvalue 12.8 + i 2 pi 260).
 CALIBRATED = dict(HIGH_EDGE)
@@ -53,7 +58,7 @@ def test_matches_matrix_exponential(case):
     else:
         host = friction_oscillator(EDGE)
         m, k, d = tmd_si(0.05, 1.0, 0.10, 1.0, 2 * math.pi * 260)
-        model, dur = with_tmds(host, [TMDAttachment("tmd1", "y", m, k, d)]), 0.5
+        model, dur = with_tmds(host, [TMD("tmd1", "y", m, k, d, 1.0, 260.0)]), 0.5
     sc = Scenario("lti", dur, initial_displacement_m={"x": 1e-3, "y": -2e-4})
     tr, _, _ = simulate(model, sc, IntegratorOptions())
     assert tr.completed and not tr.diverged
@@ -62,7 +67,7 @@ def test_matches_matrix_exponential(case):
     ref = _expm_reference(_A(model), z0, tr.t_s)
     got = np.c_[tr.q, tr.v]
     # velocities compared in the same scaled units the solver uses (v / omega_ref)
-    scale = np.r_[np.ones(n), np.full(n, 1 / tr.omega_ref_rad_per_s)]
+    scale = np.r_[np.ones(n), np.full(n, 1 / tr.reference_omega_rad_per_s)]
     err = np.abs((got - ref) * scale).max() / np.abs(ref * scale).max()
     assert err < 1e-6, err
 
@@ -75,7 +80,7 @@ def test_envelope_growth_rate_matches_eigenvalue(values, duration):
     sc = Scenario("g", duration, initial_displacement_m={"x": 1e-3})
     tr, ta, sig = simulate(model, sc, IntegratorOptions(divergence_factor=1e12))
     r = analyse("g", "host", tr, ta, sig)
-    rates = r.envelope.finite_window_rates
+    rates = r.envelope.finite_window_rates_per_s
     late = float(np.mean(rates[len(rates) // 2:]))
     assert abs(late / sigma - 1) < 0.01, (late, sigma)
 
@@ -90,7 +95,7 @@ def test_pure_mode_growth_rate_exact():
                   initial_velocity_m_per_s={"x": z0[2], "y": z0[3]})
     tr, ta, sig = simulate(model, sc)
     r = analyse("mode", "host", tr, ta, sig)
-    assert abs(r.envelope.growth_rate / ev[i].real - 1) < 1e-4
+    assert abs(r.envelope.growth_rate_per_s / ev[i].real - 1) < 1e-4
 
 
 def test_critical_friction_grows_linearly():
@@ -123,7 +128,7 @@ def test_divergence_detected_and_stopped_without_overflow():
     assert tr.diverged and not tr.completed
     assert tr.t_s[-1] < 2.0  # stopped soon after crossing, not integrated to 20 s
     # reference crossing from the matrix exponential on a fine grid, same scaled norm
-    A, w = _A(model), tr.omega_ref_rad_per_s
+    A, w = _A(model), tr.reference_omega_rad_per_s
     t = np.linspace(0.9, 1.3, 4001)
     z0 = np.r_[tr.q[0], tr.v[0]]
     S = np.r_[1, 1, 1 / w, 1 / w]
@@ -181,8 +186,8 @@ def test_summary_is_json():
     model = friction_oscillator({"mu": 0.4})
     sc = Scenario("s", 5.0, initial_displacement_m={"x": 1e-3})
     tr, ta, sig = simulate(model, sc)
-    s = analyse("s", "host", tr, ta, sig).to_summary()
-    json.dumps(s)
+    s = render.summary(analyse("s", "host", tr, ta, sig))
+    json.dumps(s, allow_nan=False)
     for key in ("diverged", "divergence_time_s", "final_amplitude_ratio", "peak_amplitude_ratio", "growth_rate_per_s"):
         assert key in s
     assert s["diverged"] is False and s["divergence_time_s"] is None

@@ -10,8 +10,9 @@ from pathlib import Path
 
 def main_identify(argv: list[str]) -> int:
     from .identify import SignalError, identify_file
-    from .jsonsafe import json_safe
+    from .report.figures import Figures
     from .report.output import atomic_directory
+    from .report.render import identification as render
 
     p = argparse.ArgumentParser(prog="tmd-design identify",
                                 description="Identify frequency [Hz] and growth rate [1/s] of the dominant "
@@ -32,13 +33,14 @@ def main_identify(argv: list[str]) -> int:
         print(str(exc), file=sys.stderr)
         return 2
     print(f"frequency_hz = {mode.frequency_hz:.6g} +/- {mode.frequency_std_hz:.2g}")
-    print(f"growth_rate [1/s] = {mode.growth_rate:+.6g} +/- {mode.growth_rate_std:.2g}")
+    print(f"growth_rate [1/s] = {mode.growth_rate_per_s:+.6g} +/- {mode.growth_rate_std_per_s:.2g}")
     print(f"damping_ratio_classical = {mode.damping_ratio_classical:+.6g}; damping_ratio_squeal = {mode.damping_ratio_squeal:+.6g}")
     if args.out:
         with atomic_directory(args.out) as tmp:
-            text = mode.report_markdown(tmp, ".")
+            text = render.mode_markdown(mode, Figures(tmp, "."), title="## Mode identified from the signal")
             (tmp / "report.md").write_text(f"# Identification: {args.file.name}\n\n" + text, encoding="utf-8")
-            (tmp / "summary.json").write_text(json.dumps(json_safe({"identification": mode.to_summary()}), indent=2, allow_nan=False))
+            summary = {"identification": render.summary(mode)}
+            (tmp / "summary.json").write_text(json.dumps(summary, indent=2, allow_nan=False))
         if not args.quiet:
             print(f"written to {args.out}", file=sys.stderr)
     return 0 if mode.growing else 1

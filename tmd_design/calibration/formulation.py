@@ -303,7 +303,7 @@ class SolveOutcome:
     z_start: np.ndarray
     z: np.ndarray
     x: np.ndarray
-    ipopt_status: str
+    solver_status: str
     iterations: int
     solve_time_s: float
     constraint_violation: float
@@ -332,7 +332,7 @@ def solve_from(problem: CalibrationProblem, z0: np.ndarray) -> SolveOutcome:
         z_start=np.asarray(z0, dtype=float),
         z=x[:nf].copy(),
         x=x,
-        ipopt_status=str(stats.get("return_status", "unknown")),
+        solver_status=str(stats.get("return_status", "unknown")),
         iterations=int(stats.get("iter_count", -1)),
         solve_time_s=float(t),
         constraint_violation=constraint_violation(problem, x, c),

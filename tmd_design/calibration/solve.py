@@ -70,63 +70,29 @@ def calibrate(
     """
     options = options or RunOptions()
     t0 = time.perf_counter()
-    if (target_frequency_hz is None) != (target_growth_rate is None):
-        raise ValueError("pass both target_frequency_hz and target_growth_rate, or neither")
-    if target_frequency_hz is None:
-        target_frequency_hz, target_growth_rate = spec.target.resolved()
-    if not target_frequency_hz > 0:
-        raise ValueError(f"target frequency must be > 0 Hz, got {target_frequency_hz}")
+    target_frequency_hz, target_growth_rate = _resolve_target(spec, target_frequency_hz, target_growth_rate)
     problem = build_problem(host, spec, target_frequency_hz, target_growth_rate)
-    starts = start_points(problem, spec.multistart, spec.seed)
+    starts = start_points(problem, spec.multistart, spec.random_seed)
     outcomes = [solve_from(problem, z0) for z0 in progress(starts, "calibration starts", options)]
-
-    candidates: list[tuple[int, SolveOutcome]] = []
-    records_outcome: list[str] = []
-    for k, o in enumerate(outcomes):
-        feasible = o.constraint_violation <= FEASIBILITY_TOL and within_bounds(problem, o.z)
-        # With a regulariser a feasible point is not yet the minimum-deviation one: require IPOPT's success.
-        accepted = feasible and (o.ipopt_status in SUCCESS_STATUSES or not problem.regularised)
-        if accepted:
-            candidates.append((k, o))
-            records_outcome.append("")  # the solution it joins, filled in below
-        else:
-            if feasible:
-                records_outcome.append("not_converged")
-            elif o.ipopt_status == "Infeasible_Problem_Detected":
-                records_outcome.append("infeasible")
-            else:
-                records_outcome.append(f"failed ({o.ipopt_status})")
-
-    groups = _deduplicate(problem, candidates)
-    solutions: list[CalibrationSolution] = []
-    for members in groups:
-        best = min(members, key=lambda ko: (ko[1].constraint_violation, ko[1].objective))
-        solutions.append(_verify(problem, best[1], len(members), spec.verify_rtol))
-    # Order: verified solutions first, then by the k_y factor's position (low to high), then deviation.
-    order = sorted(range(len(solutions)), key=lambda i: (solutions[i].status != STATUS_OK, _shape_key(solutions[i])))
-    rank = {old: new for new, old in enumerate(order)}
-    solutions = [solutions[i] for i in order]
-    for g, members in enumerate(groups):
-        for k, _ in members:
-            records_outcome[k] = f"solution {rank[g]}"
+    candidates, labels = _accept(problem, outcomes)
+    solutions = _solutions(problem, candidates, labels, spec.verify_rtol)
     records = tuple(
         StartRecord(
             start=problem.free_values(o.z_start),
-            ipopt_status=o.ipopt_status,
+            solver_status=o.solver_status,
             iterations=o.iterations,
             solve_time_s=o.solve_time_s,
             constraint_violation=o.constraint_violation,
-            outcome=r,
+            outcome=label,
         )
-        for o, r in zip(outcomes, records_outcome)
+        for o, label in zip(outcomes, labels)
     )
-
     status, message, selected, best_growth = _decide(problem, spec, solutions, records)
     return CalibrationResult(
         status=status,
         message=message,
         target_frequency_hz=float(target_frequency_hz),
-        target_growth_rate=float(target_growth_rate),
+        target_growth_rate_per_s=float(target_growth_rate),
         structural_damping=spec.structural_damping.describe(),
         free_names=tuple(v.name for v in problem.variables),
         solutions=tuple(solutions),
@@ -135,11 +101,64 @@ def calibrate(
         starts=records,
         uniqueness=_uniqueness(solutions, records),
         total_time_s=time.perf_counter() - t0,
-        best_reachable_growth_rate=best_growth,
+        best_reachable_growth_rate_per_s=best_growth,
     )
 
 
-def start_points(problem: CalibrationProblem, n: int, seed: int = 0) -> list[np.ndarray]:
+def _resolve_target(
+    spec: CalibrationSpec, frequency_hz: float | None, growth_rate: float | None
+) -> tuple[float, float]:
+    """The target (frequency [Hz], growth rate [1/s]): the arguments if given, else the spec's numbers."""
+    if (frequency_hz is None) != (growth_rate is None):
+        raise ValueError("pass both target_frequency_hz and target_growth_rate, or neither")
+    if frequency_hz is None:
+        frequency_hz, growth_rate = spec.target.resolved()
+    if not frequency_hz > 0:
+        raise ValueError(f"target frequency must be > 0 Hz, got {frequency_hz}")
+    return frequency_hz, growth_rate
+
+
+def _accept(
+    problem: CalibrationProblem, outcomes: list[SolveOutcome]
+) -> tuple[list[tuple[int, SolveOutcome]], list[str]]:
+    """The starts that reached a solution, and each start's outcome label (solutions filled in later)."""
+    candidates: list[tuple[int, SolveOutcome]] = []
+    labels: list[str] = []
+    for k, o in enumerate(outcomes):
+        feasible = o.constraint_violation <= FEASIBILITY_TOL and within_bounds(problem, o.z)
+        # With a regulariser a feasible point is not yet the minimum-deviation one: require IPOPT's success.
+        accepted = feasible and (o.solver_status in SUCCESS_STATUSES or not problem.regularised)
+        if accepted:
+            candidates.append((k, o))
+            labels.append("")  # the solution it joins, filled in by _solutions
+        elif feasible:
+            labels.append("not_converged")
+        elif o.solver_status == "Infeasible_Problem_Detected":
+            labels.append("infeasible")
+        else:
+            labels.append(f"failed ({o.solver_status})")
+    return candidates, labels
+
+
+def _solutions(
+    problem: CalibrationProblem, candidates: list[tuple[int, SolveOutcome]], labels: list[str], rtol: float
+) -> list[CalibrationSolution]:
+    """The verified branches, ordered; ``labels`` of the accepted starts name their branch."""
+    groups = _deduplicate(problem, candidates)
+    solutions: list[CalibrationSolution] = []
+    for members in groups:
+        best = min(members, key=lambda ko: (ko[1].constraint_violation, ko[1].objective))
+        solutions.append(_verify(problem, best[1], len(members), rtol))
+    # Order: verified solutions first, then by the k_y factor's position (low to high), then deviation.
+    order = sorted(range(len(solutions)), key=lambda i: (solutions[i].status != STATUS_OK, _shape_key(solutions[i])))
+    rank = {old: new for new, old in enumerate(order)}
+    for g, members in enumerate(groups):
+        for k, _ in members:
+            labels[k] = f"solution {rank[g]}"
+    return [solutions[i] for i in order]
+
+
+def start_points(problem: CalibrationProblem, n: int, random_seed: int = 0) -> list[np.ndarray]:
     """The nominal point, then a scrambled Halton spread over the variable box.
 
     A stiffness scale is not spread: at each start it is set so that the mean natural frequency is
@@ -151,7 +170,7 @@ def start_points(problem: CalibrationProblem, n: int, seed: int = 0) -> list[np.
     if n > 1:
         lo = np.array([v.z_bounds[0] for v in vars_])
         hi = np.array([v.z_bounds[1] for v in vars_])
-        u = qmc.Halton(d=len(vars_), scramble=True, seed=seed).random(n - 1)
+        u = qmc.Halton(d=len(vars_), scramble=True, seed=random_seed).random(n - 1)
         pts += [lo + (hi - lo) * row for row in u]
     out = []
     for z in pts:
@@ -216,14 +235,14 @@ def _verify(problem: CalibrationProblem, o: SolveOutcome, n_starts: int, rtol: f
         moved=moved,
         eigenvalues=lam,
         matched_eigenvalue=matched,
-        dominant_eigenvalue=dominant,
+        dominant_eigenvalue_per_s=dominant,
         is_dominant=bool(is_dominant),
         relative_error_frequency=float(err_f),
         relative_error_growth_rate=float(err_g),
         eigen_residual=residual,
         constraint_violation=o.constraint_violation,
         deviation=problem.deviation(o.z),
-        ipopt_status=o.ipopt_status,
+        solver_status=o.solver_status,
         iterations=o.iterations,
         solve_time_s=o.solve_time_s,
         n_starts=n_starts,
@@ -278,10 +297,10 @@ def ky_window(host: SymbolicModel, values: dict[str, float]) -> StabilityWindow 
         upper_edge=None if upper is None else float(upper),
         crossing=crossing,
         peak=peak,
-        peak_growth_rate=peak_g,
+        peak_growth_rate_per_s=peak_g,
         scan_range=KY_SCAN,
         curve_r=r,
-        curve_growth_rate=g,
+        curve_growth_rate_per_s=g,
     )
 
 
@@ -333,9 +352,9 @@ def _decide(
         sel = min(pool, key=lambda i: solutions[i].deviation)
         s = solutions[sel]
         msg = (
-            f"calibrated: LAPACK dominant eigenvalue {s.growth_rate:.9g} + i 2 pi {s.frequency_hz:.9g} Hz "
+            f"calibrated: LAPACK dominant eigenvalue {s.growth_rate_per_s:.9g} + i 2 pi {s.frequency_hz:.9g} Hz "
             f"(relative errors {s.relative_error_growth_rate:.1e}, {s.relative_error_frequency:.1e}); "
-            f"IPOPT {s.ipopt_status} in {s.iterations} iterations"
+            f"IPOPT {s.solver_status} in {s.iterations} iterations"
         )
         if len(ok) > 1:
             msg += f"; {len(ok)} solutions (branches) meet the target, solution {sel} selected ({spec.select})"
@@ -345,7 +364,7 @@ def _decide(
         return (
             "not_dominant",
             f"the target {target} is met only by a mode that is not the fastest growing: the dominant "
-            f"eigenvalue is {s.dominant_eigenvalue.real:.6g} + {s.dominant_eigenvalue.imag:.6g}i; "
+            f"eigenvalue is {s.dominant_eigenvalue_per_s.real:.6g} + {s.dominant_eigenvalue_per_s.imag:.6g}i; "
             "no calibrated model produced",
             None,
             None,
@@ -360,9 +379,9 @@ def _decide(
         )
     counts: dict[str, int] = {}
     for r in records:
-        counts[r.ipopt_status] = counts.get(r.ipopt_status, 0) + 1
+        counts[r.solver_status] = counts.get(r.solver_status, 0) + 1
     statuses = ", ".join(f"{k} x{v}" for k, v in sorted(counts.items()))
-    best = best_reachable_growth_rate(problem, seed=spec.seed)
+    best = best_reachable_growth_rate(problem, random_seed=spec.random_seed)
     out_of_reach = best is not None and best < problem.target_growth_rate
     if out_of_reach or any(r.outcome == "infeasible" for r in records):
         msg = f"the target {target} is not reachable within the bounds (no feasible point from {len(records)} starts; IPOPT: {statuses})"
@@ -402,7 +421,9 @@ def _uniqueness(solutions: list[CalibrationSolution], records: tuple[StartRecord
     return f"No solution from {n} starts."
 
 
-def best_reachable_growth_rate(problem: CalibrationProblem, n_samples: int = 64, n_best: int = 6, seed: int = 0) -> float | None:
+def best_reachable_growth_rate(
+    problem: CalibrationProblem, n_samples: int = 64, n_best: int = 6, random_seed: int = 0
+) -> float | None:
     """Largest growth rate of a mode at the target frequency within the bounds (local, multi-start).
 
     Same equations as the calibration with a = sigma / omega_t free and maximised; used only to
@@ -410,7 +431,7 @@ def best_reachable_growth_rate(problem: CalibrationProblem, n_samples: int = 64,
     model is stable (equal modal damping gives every stable mode the same sigma), so the starts are
     the ``n_best`` most unstable of ``n_samples`` spread points, each from its dominant mode.
     """
-    samples = start_points(problem, n_samples, seed)
+    samples = start_points(problem, n_samples, random_seed)
     abscissa = [spectral_abscissa(problem.state_matrix(z)) for z in samples]
     starts = [samples[i] for i in np.argsort(abscissa)[::-1][:n_best]]
     opts = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.max_iter": 500}

@@ -15,7 +15,7 @@ def run(spec: CalibrationSpec, ctx: Context) -> CalibrationResult:
     target = (None, None)
     if spec.target.signal is not None:
         mode = ctx.results["identification"].modes[-1]
-        target = (mode.frequency_hz, mode.growth_rate)
+        target = (mode.frequency_hz, mode.growth_rate_per_s)
     return calibrate(ctx.host, spec, ctx.options, *target)
 
 

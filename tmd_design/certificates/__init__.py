@@ -1,7 +1,7 @@
 """Stability certificates over a drift interval: frozen-time (exact, polynomial) and arbitrary
 time variation (common quadratic Lyapunov function, cvxpy + Clarabel)."""
 
-from .drift import DriftFamily, default_omega_ref
+from .drift import DriftFamily, default_reference_omega
 from .interval import (
     PreparedInterval,
     certified_decay_rate,
@@ -24,6 +24,7 @@ from .polynomial import (
 from .result import (
     NOT_A_PROOF,
     CertificatesResult,
+    CertificatesStudy,
     DecayRateCertificate,
     GridDecayRate,
     IntervalCertificate,
@@ -36,6 +37,7 @@ from .study import run_certificates
 __all__ = [
     "NOT_A_PROOF",
     "CertificatesResult",
+    "CertificatesStudy",
     "DecayRateCertificate",
     "DriftFamily",
     "DriftPolynomial",
@@ -49,7 +51,7 @@ __all__ = [
     "certified_decay_rate",
     "certify_interval",
     "decay_rate_bisection",
-    "default_omega_ref",
+    "default_reference_omega",
     "drift_family",
     "drift_polynomial",
     "grid_decay_rate",

@@ -1,7 +1,7 @@
 """One-parameter drift family of a model, in nondimensional, mass-normalised coordinates.
 
-The drift factor r multiplies one model parameter: ``parameter = r * base`` with ``base`` its value
-in ``values`` (or the model's nominal). Everything the certificates compute lives in
+The drift factor r multiplies one model parameter (a factor :class:`~tmd_design.core.Drift`):
+``parameter = r * base`` with ``base`` its value in ``values`` (or the model's nominal). Everything the certificates compute lives in
 nondimensional time tau = omega_ref t and mass-normalised coordinates q~ = L^T q (M = L L^T):
 
     Kh(r) = L^-1 K(r) L^-T / omega_ref^2,   Dh(r) = L^-1 D(r) L^-T / omega_ref,
@@ -22,6 +22,7 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
+from ..core import Drift
 from ..models.base import SymbolicModel
 from ..stability import spectral_abscissa
 
@@ -34,26 +35,36 @@ class DriftFamily:
     ----------
     model
         The symbolic model.
-    parameter
-        Name of the drifting parameter (e.g. ``"ky_N_per_m"``).
+    drift
+        The drifting parameter, a factor drift (e.g. ``Drift("ky_N_per_m")``); the certificates'
+        intervals are in factors of its base value.
     values
         Values overriding the model's nominal ones (e.g. a TMD's SI values).
-    omega_ref_rad_per_s
+    reference_omega_rad_per_s
         Reference frequency of the nondimensional time.
     """
 
     model: SymbolicModel = field(repr=False)
-    parameter: str
+    drift: Drift
     values: Mapping[str, float]
-    omega_ref_rad_per_s: float
+    reference_omega_rad_per_s: float
 
     def __post_init__(self) -> None:
+        if self.drift.kind != "factor":
+            # the intervals, the widest [1 - w, 1 + w] and r = 1 as nominal all assume a factor
+            raise ValueError(f"certificates need a factor drift, got kind {self.drift.kind!r}")
         self.model.index(self.parameter)
         object.__setattr__(self, "values", MappingProxyType({k: float(v) for k, v in self.values.items()}))
         for key in self.values:
             self.model.index(key)
-        if not (np.isfinite(self.omega_ref_rad_per_s) and self.omega_ref_rad_per_s > 0):
-            raise ValueError(f"omega_ref_rad_per_s must be finite and > 0, got {self.omega_ref_rad_per_s}")
+        w = self.reference_omega_rad_per_s
+        if not (np.isfinite(w) and w > 0):
+            raise ValueError(f"reference_omega_rad_per_s must be finite and > 0, got {w}")
+
+    @property
+    def parameter(self) -> str:
+        """Name of the drifting SI parameter (e.g. ``"ky_N_per_m"``)."""
+        return self.drift.parameter
 
     @property
     def base_value(self) -> float:
@@ -68,7 +79,7 @@ class DriftFamily:
         """(N, n_p) parameter vectors at drift factors ``r``."""
         r = np.atleast_1d(np.asarray(r, dtype=float))
         P = np.tile(self.model.parameter_vector(self.values), (r.size, 1))
-        P[:, self.model.index(self.parameter)] = r * self.base_value
+        P[:, self.model.index(self.parameter)] = self.drift.value(r, self.base_value)
         return P
 
     @cached_property
@@ -78,7 +89,7 @@ class DriftFamily:
         subs: dict[str, ca.SX | float] = {
             n: float(self.values.get(n, self.model.nominal[n])) for n in self.model.parameter_names
         }
-        subs[self.parameter] = r * self.base_value
+        subs[self.parameter] = self.drift.value(r, self.base_value)
         M, D, K = self.model.substitute(subs)
         if ca.depends_on(ca.vec(M), r):
             raise ValueError(f"the mass matrix depends on {self.parameter!r}: certificates need constant M")
@@ -109,7 +120,7 @@ class DriftFamily:
                     "Lyapunov certificates need D and K affine in the drift parameter"
                 )
         Li = ca.DM(self._mass_factor)
-        w = self.omega_ref_rad_per_s
+        w = self.reference_omega_rad_per_s
         Dh = ca.mtimes([Li, D, Li.T]) / w
         Kh = ca.mtimes([Li, K, Li.T]) / w**2
         return r, Dh, Kh
@@ -118,7 +129,7 @@ class DriftFamily:
         """(Dh, Kh) stacks of shape (N, n, n) at drift factors ``r`` (M must not depend on r)."""
         Li = self._mass_factor
         _, D, K = self.model.matrices_batch(self.parameter_batch(r))
-        w = self.omega_ref_rad_per_s
+        w = self.reference_omega_rad_per_s
         return Li @ D @ Li.T / w, Li @ K @ Li.T / w**2
 
     def state_matrices(self, r: np.ndarray) -> np.ndarray:
@@ -157,7 +168,7 @@ class DriftFamily:
         return A0, A1
 
 
-def default_omega_ref(model: SymbolicModel, values: Mapping[str, float] | None = None) -> float:
+def default_reference_omega(model: SymbolicModel, values: Mapping[str, float] | None = None) -> float:
     """Largest undamped natural frequency sqrt(eig(M^-1 K)) at the given values, rad/s.
 
     A fallback for models without a stated reference frequency; problems should pass theirs.

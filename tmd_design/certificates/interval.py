@@ -17,12 +17,13 @@ Soundness is up to floating-point rounding (estimated, not enclosed by interval 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..core import Drift
 from ..models.base import SymbolicModel
-from .drift import DriftFamily, default_omega_ref
+from .drift import DriftFamily, default_reference_omega
 from .polynomial import (
     DriftPolynomial,
     RootCheck,
@@ -39,14 +40,20 @@ from .result import DecayRateCertificate, GridDecayRate, IntervalCertificate, Ro
 
 def drift_family(
     model: SymbolicModel,
-    parameter: str,
+    parameter: str | Drift,
     values: Mapping[str, float] | None = None,
-    omega_ref_rad_per_s: float | None = None,
+    reference_omega_rad_per_s: float | None = None,
 ) -> DriftFamily:
-    """The drift family ``parameter = r * base`` (``omega_ref`` defaults to the largest natural frequency)."""
+    """The drift family ``parameter = r * base``.
+
+    ``parameter`` is a factor :class:`~tmd_design.core.Drift` or a name resolved by
+    :meth:`Drift.resolve` (``ky_drift``: the model's drift target); the reference frequency
+    defaults to the largest natural frequency.
+    """
     values = dict(values or {})
-    w = default_omega_ref(model, values) if omega_ref_rad_per_s is None else float(omega_ref_rad_per_s)
-    return DriftFamily(model=model, parameter=parameter, values=values, omega_ref_rad_per_s=w)
+    drift = parameter if isinstance(parameter, Drift) else Drift.resolve(parameter, model.drift_target)
+    w = default_reference_omega(model, values) if reference_omega_rad_per_s is None else float(reference_omega_rad_per_s)
+    return DriftFamily(model=model, drift=drift, values=values, reference_omega_rad_per_s=w)
 
 
 def _check_interval(interval: tuple[float, float]) -> tuple[float, float]:
@@ -76,7 +83,7 @@ class PreparedInterval:
         """Certificate for the nondimensional decay rate ``beta``."""
         N = self.polynomial.degree
         T = shift_matrix(N, beta)
-        w = self.family.omega_ref_rad_per_s
+        w = self.family.reference_omega_rad_per_s
         qp = self.point_coefficients @ T
         lapack_ok = self.point_abscissa + beta < -self.point_tolerance
         routh_ok = bool(np.all(hurwitz_minors(qp) > 0))
@@ -101,12 +108,12 @@ class PreparedInterval:
         return IntervalCertificate(
             parameter=self.family.parameter,
             interval=self.interval,
-            omega_ref_rad_per_s=w,
-            decay_rate_1_per_s=float(beta * w),
+            reference_omega_rad_per_s=w,
+            decay_rate_per_s=float(beta * w),
             certified=reason == "certified",
             reason=reason,
             point_r=self.point_r,
-            point_spectral_abscissa_1_per_s=float(self.point_abscissa * w),
+            point_spectral_abscissa_per_s=float(self.point_abscissa * w),
             constant_coefficient=_summary(const, self.constant_degree),
             hurwitz_determinant=_summary(hur, self.hurwitz_degree),
         )
@@ -147,11 +154,11 @@ def prepare_interval(
 
 def certify_interval(
     model: SymbolicModel,
-    parameter: str,
+    parameter: str | Drift,
     interval: tuple[float, float],
     values: Mapping[str, float] | None = None,
-    omega_ref_rad_per_s: float | None = None,
-    decay_rate_1_per_s: float = 0.0,
+    reference_omega_rad_per_s: float | None = None,
+    decay_rate_per_s: float = 0.0,
 ) -> IntervalCertificate:
     """Certify spectral abscissa <= -decay_rate for all ``parameter = r * base``, r in ``interval``.
 
@@ -160,31 +167,32 @@ def certify_interval(
     model
         Symbolic model with M independent of, and D, K affine in, ``parameter``.
     parameter
-        Drifting parameter; ``interval`` is in factors of its base value (``values`` or nominal).
+        Drifting parameter (name or factor :class:`~tmd_design.core.Drift`); ``interval`` is in
+        factors of its base value (``values`` or nominal).
     values
         Values overriding the model's nominal parameters.
-    omega_ref_rad_per_s
+    reference_omega_rad_per_s
         Reference frequency of the nondimensional time.
-    decay_rate_1_per_s
+    decay_rate_per_s
         The decay rate beta to certify (0: plain stability).
     """
-    fam = drift_family(model, parameter, values, omega_ref_rad_per_s)
-    return prepare_interval(fam, interval).check(decay_rate_1_per_s / fam.omega_ref_rad_per_s)
+    fam = drift_family(model, parameter, values, reference_omega_rad_per_s)
+    return prepare_interval(fam, interval).check(decay_rate_per_s / fam.reference_omega_rad_per_s)
 
 
 def decay_rate_bisection(prepared: PreparedInterval, rtol: float = 1e-7) -> DecayRateCertificate:
     """Largest certified beta by bisection between 0 and -spectral abscissa at one point."""
-    w = prepared.family.omega_ref_rad_per_s
+    w = prepared.family.reference_omega_rad_per_s
     first = prepared.check(0.0)
     base = dict(
         parameter=prepared.family.parameter,
         interval=prepared.interval,
-        omega_ref_rad_per_s=w,
+        reference_omega_rad_per_s=w,
         rtol=float(rtol),
     )
     if not first.certified:
         return DecayRateCertificate(
-            certified=False, decay_rate_1_per_s=None, upper_bound_1_per_s=None, iterations=1,
+            certified=False, decay_rate_per_s=None, upper_bound_per_s=None, iterations=1,
             reason=f"not stable on the whole interval: {first.reason}", certificate=first, **base,
         )
     lo, hi = 0.0, -prepared.point_abscissa  # no beta above the point's own decay rate can pass
@@ -198,17 +206,17 @@ def decay_rate_bisection(prepared: PreparedInterval, rtol: float = 1e-7) -> Deca
         else:
             hi = mid
     return DecayRateCertificate(
-        certified=True, decay_rate_1_per_s=float(lo * w), upper_bound_1_per_s=float(hi * w),
+        certified=True, decay_rate_per_s=float(lo * w), upper_bound_per_s=float(hi * w),
         iterations=it, reason="certified", certificate=best, **base,
     )
 
 
 def certified_decay_rate(
     model: SymbolicModel,
-    parameter: str,
+    parameter: str | Drift,
     interval: tuple[float, float],
     values: Mapping[str, float] | None = None,
-    omega_ref_rad_per_s: float | None = None,
+    reference_omega_rad_per_s: float | None = None,
     rtol: float = 1e-7,
     grid_points: int | None = None,
 ) -> DecayRateCertificate:
@@ -217,11 +225,9 @@ def certified_decay_rate(
     Returns ``certified=False`` (decay rate None) when the spectral abscissa is >= 0 somewhere,
     including the neutral (undamped) case.
     """
-    fam = drift_family(model, parameter, values, omega_ref_rad_per_s)
+    fam = drift_family(model, parameter, values, reference_omega_rad_per_s)
     cert = decay_rate_bisection(prepare_interval(fam, interval), rtol)
     if grid_points:
-        from dataclasses import replace
-
         cert = replace(cert, grid=grid_decay_rate(fam, interval, grid_points))
     return cert
 
@@ -230,11 +236,11 @@ def grid_decay_rate(family: DriftFamily, interval: tuple[float, float], n_points
     """-max of the LAPACK spectral abscissa over ``n_points`` equally spaced r (1/s)."""
     r1, r2 = _check_interval(interval)
     r = np.linspace(r1, r2, int(n_points))
-    alpha = family.spectral_abscissa(r) * family.omega_ref_rad_per_s
+    alpha = family.spectral_abscissa(r) * family.reference_omega_rad_per_s
     k = int(np.argmax(alpha))
     return GridDecayRate(
-        n_points=int(n_points), decay_rate_1_per_s=float(-alpha[k]), worst_r=float(r[k]),
-        r=r, spectral_abscissa_1_per_s=alpha,
+        n_points=int(n_points), decay_rate_per_s=float(-alpha[k]), worst_r=float(r[k]),
+        r=r, spectral_abscissa_per_s=alpha,
     )
 
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import cvxpy as cp
 import numpy as np
 
+from ..core import Drift
 from ..models.base import SymbolicModel
 from ..progress import RunOptions, status
 from .drift import DriftFamily
@@ -88,7 +89,7 @@ def solve_vertex_lmi(
     except cp.error.SolverError:
         stat = "solver_error"
     dt = time.perf_counter() - t0
-    w = family.omega_ref_rad_per_s
+    w = family.reference_omega_rad_per_s
     if P.value is None:
         return LMISolve(tuple(map(float, interval)), float(beta * w), stat, False, None, None, (), dt)
     ok, pmin, cond, margins = _verify(np.asarray(P.value), vertices, beta)
@@ -116,28 +117,28 @@ def _max_beta(
 
 def lyapunov_certificate(
     model: SymbolicModel,
-    parameter: str,
+    parameter: str | Drift,
     interval: tuple[float, float],
     values: Mapping[str, float] | None = None,
-    omega_ref_rad_per_s: float | None = None,
-    decay_rate_1_per_s: float = 0.0,
+    reference_omega_rad_per_s: float | None = None,
+    decay_rate_per_s: float = 0.0,
     settings: LMISettings = LMISettings(),
 ) -> LMISolve:
     """Common-Lyapunov certificate of ``decay_rate`` on ``interval`` for any time variation of r.
 
     Raises ValueError unless the state matrix is affine in the drift parameter.
     """
-    fam = drift_family(model, parameter, values, omega_ref_rad_per_s)
-    return solve_vertex_lmi(fam, tuple(map(float, interval)), decay_rate_1_per_s / fam.omega_ref_rad_per_s, settings)
+    fam = drift_family(model, parameter, values, reference_omega_rad_per_s)
+    return solve_vertex_lmi(fam, tuple(map(float, interval)), decay_rate_per_s / fam.reference_omega_rad_per_s, settings)
 
 
 def widest_certified_interval(
     model: SymbolicModel,
-    parameter: str,
+    parameter: str | Drift,
     interval: tuple[float, float],
     values: Mapping[str, float] | None = None,
-    omega_ref_rad_per_s: float | None = None,
-    min_decay_rate_1_per_s: float = 0.0,
+    reference_omega_rad_per_s: float | None = None,
+    min_decay_rate_per_s: float = 0.0,
     settings: LMISettings = LMISettings(),
     options: RunOptions = RunOptions(quiet=True),
 ) -> LMICertificate:
@@ -147,20 +148,20 @@ def widest_certified_interval(
     ----------
     interval
         Drift interval (factors) on which the certified decay rate is reported.
-    min_decay_rate_1_per_s
+    min_decay_rate_per_s
         Decay rate the widest interval must be certified with (0: stability).
     settings
         Margins and bisection tolerances; ``settings.max_half_width`` caps w (must be < 1).
     """
     if not 0 < settings.max_half_width < 1:
         raise ValueError(f"max_half_width must lie in (0, 1), got {settings.max_half_width}")
-    fam = drift_family(model, parameter, values, omega_ref_rad_per_s)
-    w_ref = fam.omega_ref_rad_per_s
+    fam = drift_family(model, parameter, values, reference_omega_rad_per_s)
+    w_ref = fam.reference_omega_rad_per_s
     fam.affine_state_matrix(interval)  # refuse clearly before any solve
     solves: list[LMISolve] = []
     status(f"LMI decay rate on {tuple(interval)} ({SOLVER})", options)
     beta_iv = _max_beta(fam, tuple(map(float, interval)), settings, solves)
-    b_min = min_decay_rate_1_per_s / w_ref
+    b_min = min_decay_rate_per_s / w_ref
 
     def ok(w: float) -> bool:
         s = solve_vertex_lmi(fam, (1.0 - w, 1.0 + w), b_min, settings)
@@ -182,16 +183,16 @@ def widest_certified_interval(
         widest = lo
     beta_w = None if widest is None else _max_beta(fam, (1.0 - widest, 1.0 + widest), settings, solves)
     return LMICertificate(
-        parameter=parameter,
+        parameter=fam.parameter,
         solver=SOLVER,
-        omega_ref_rad_per_s=w_ref,
+        reference_omega_rad_per_s=w_ref,
         interval=tuple(map(float, interval)),
         interval_certified=beta_iv is not None,
-        interval_decay_rate_1_per_s=None if beta_iv is None else float(beta_iv * w_ref),
-        min_decay_rate_1_per_s=float(min_decay_rate_1_per_s),
+        interval_decay_rate_per_s=None if beta_iv is None else float(beta_iv * w_ref),
+        min_decay_rate_per_s=float(min_decay_rate_per_s),
         widest_half_width=widest,
         widest_interval=None if widest is None else (1.0 - widest, 1.0 + widest),
-        widest_decay_rate_1_per_s=None if beta_w is None else float(beta_w * w_ref),
+        widest_decay_rate_per_s=None if beta_w is None else float(beta_w * w_ref),
         max_half_width=settings.max_half_width,
         width_tolerance=tol,
         solves=tuple(solves),

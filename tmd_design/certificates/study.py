@@ -26,16 +26,16 @@ def run_certificates(
     model: SymbolicModel,
     spec: CertificatesSpec,
     values: Mapping[str, float] | None = None,
-    omega_ref_rad_per_s: float | None = None,
+    reference_omega_rad_per_s: float | None = None,
     options: RunOptions = RunOptions(),
 ) -> CertificatesResult:
     """Frozen-time certificate (with grid reference and timing) and the LMI certificates.
 
-    ``spec.omega_ref_rad_per_s`` wins over ``omega_ref_rad_per_s`` (the problem's default).
+    ``spec.omega_ref_rad_per_s`` wins over ``reference_omega_rad_per_s`` (the problem's default).
     """
-    w = spec.omega_ref_rad_per_s or omega_ref_rad_per_s
+    w = spec.omega_ref_rad_per_s or reference_omega_rad_per_s
     drift = Drift.resolve(spec.parameter, model.drift_target)
-    fam = drift_family(model, drift.parameter, values, w)
+    fam = drift_family(model, drift, values, w)
     status(f"certificates: frozen-time interval {spec.range} of {drift.parameter}", options)
     t0 = time.perf_counter()
     poly = drift_polynomial(fam)
@@ -56,10 +56,10 @@ def run_certificates(
             max_half_width=spec.lmi.max_half_width,
         )
         lmi = widest_certified_interval(
-            model, drift.parameter, spec.range, values, fam.omega_ref_rad_per_s,
+            model, drift, spec.range, values, fam.reference_omega_rad_per_s,
             spec.lmi.min_decay_rate_1_per_s, settings, options,
         )
     return CertificatesResult(
         frozen=frozen, lmi=lmi, frozen_widest_half_width=widest,
-        certificate_seconds=t_cert, grid_seconds=t_grid, frozen_max_half_width=spec.frozen_max_half_width,
+        certificate_time_s=t_cert, grid_time_s=t_grid, frozen_max_half_width=spec.frozen_max_half_width,
     )

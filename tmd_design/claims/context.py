@@ -36,7 +36,7 @@ from ..studies.map2d import MapResult, run_map
 from ..studies.sweep import SweepResult, run_sweep
 from ..timedomain import Design, IntegratorOptions, TimeDomainStudy, run_designs, seed_baselines
 from ..timedomain import seed_robustness_scenarios, seed_tmd_design
-from ..reference_hosts import LOW_EDGE
+from ..seed_study.hosts import shipped_host
 
 TARGET_FREQUENCY_HZ = 260.0
 TARGET_GROWTH_RATE = 12.8
@@ -51,7 +51,7 @@ MODEL_LABELS = {
 SEED_BASE = {"m_kg": 1.0, "kx_N_per_m": 11.0, "ky_N_per_m": 20.0, "kc_N_per_m": 10.0, "alpha_deg": 45.0}
 
 # problems/seed_tmd_variant.yaml (issue 10): calibrated to the same mode on the low k_y edge.
-VARIANT = dict(LOW_EDGE)
+VARIANT = dict(shipped_host("seed_tmd_variant"))
 
 
 def calibration_spec(modal_damping_ratio: float = 0.01, multistart: int = 2) -> CalibrationSpec:

@@ -1,19 +1,21 @@
 """Min-max robust TMD design: epigraph NLP (CasADi SX, IPOPT), LAPACK verification, baselines."""
 
-from .result import BaselineResult, DesignResult
+from .result import BaselineResult, BranchesStudy, DesignCurves, DesignResult, DesignStudy
 from .scenarios import ScenarioSet, UncertainAxis, sample_axis, scenario_product, tolerance_corners
 from .solve import Designer, design_tmd, design_tmd_all, setup
-from .space import DesignSpace, TMDBounds
+from .space import DesignSpace
 from .verify import Evaluator, verify_design
 
 __all__ = [
     "BaselineResult",
+    "BranchesStudy",
+    "DesignCurves",
     "DesignResult",
     "DesignSpace",
+    "DesignStudy",
     "Designer",
     "Evaluator",
     "ScenarioSet",
-    "TMDBounds",
     "UncertainAxis",
     "design_tmd",
     "design_tmd_all",

@@ -22,7 +22,7 @@ from ..core import SEED_TMD_RATIOS
 from ..models import SymbolicModel
 from .result import BaselineResult
 from .scenarios import ScenarioSet, UncertainAxis, scenario_product, tolerance_corners
-from .space import DesignSpace, TMDBounds
+from .space import DESIGN_VARIABLES, DesignSpace
 from .verify import Evaluator, host_growth, verify_design
 
 
@@ -53,10 +53,8 @@ def no_tmd(host: SymbolicModel, scen: ScenarioSet, axes: Sequence[UncertainAxis]
 def single_tmd_space(space: DesignSpace, x: Sequence[float]) -> DesignSpace:
     """A one-TMD space on the first TMD's DOF fixed at ratios ``x`` (for seed / Den Hartog)."""
     t = space.tmds[0]
-    m, tr, z = (float(v) for v in x)
-    return DesignSpace(
-        (TMDBounds(t.name, t.dof, (m, m), (tr, tr), (z, z)),), space.host_mass_kg[:1], space.omega_ref_rad_per_s
-    )
+    xf = np.array([float(v) for v in x[:3]])
+    return DesignSpace((t.with_ratios(**dict(zip(DESIGN_VARIABLES, xf))),), xf, xf.copy())
 
 
 def fixed_tmd(
@@ -168,7 +166,7 @@ def de(
         polish=False, vectorized=True, updating="deferred", callback=callback,
     )
     x = sp.expand(res.x)
-    settings = {"seed": seed, "popsize": popsize, "maxiter": maxiter, "tol": tol, "atol": atol_per_s,
+    settings = {"random_seed": seed, "popsize": popsize, "maxiter": maxiter, "tol": tol, "atol": atol_per_s,
                 "strategy": "best1bin", "polish": False, "nfev": int(res.nfev), "nit": int(res.nit),
                 "message": str(res.message), "scenarios": len(scen),
                 "history_time_s": [h[0] for h in history], "history_best": [h[1] for h in history]}

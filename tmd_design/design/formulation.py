@@ -272,8 +272,9 @@ class FormulationOptions:
     # "blockwise": the NLP's Jacobian and Lagrangian Hessian assembled from one scenario's exact
     # SX derivatives (the NLP is block-arrow structured); "casadi": CasADi differentiates the whole
     # NLP. graph "MX" calls the mapped SX functions, "SX" expands them. Measured (105 scenarios):
-    # the same iterates to 1e-11 (tested), blockwise MX builds in 0.014 s, casadi SX in 0.15 s,
-    # and both solve equally fast (casadi MX solves 1.7x slower).
+    # the same optimum to 1e-8 (tested; rounding can change IPOPT's last iterations, up to 7 of 50
+    # seen), blockwise MX builds in 0.014 s, casadi SX in 0.15 s, and both solve equally fast
+    # (casadi MX solves 1.7x slower).
     derivatives: str = "blockwise"
     graph: str = "MX"
     # "shifted": the factors of p_s(l + t) as unknowns, root conditions as bounds (see

@@ -1,15 +1,14 @@
-"""Frozen results of the robust design: the optimum, its verification and the baselines."""
+"""Frozen results of the robust design, as plain data: the optimum, its verification, the
+baselines, and the curves and maps the report draws (computed once, in :mod:`.curves`)."""
 
 from __future__ import annotations
 
-import pathlib
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
-from ..models import SymbolicModel
-from .scenarios import UncertainAxis
+from ..core import TMD
 from .space import DesignSpace
 
 
@@ -26,14 +25,43 @@ class BaselineResult:
     settings: dict[str, Any] = field(default_factory=dict)
     space: DesignSpace | None = field(default=None, repr=False, compare=False)
 
-    def to_summary(self) -> dict[str, Any]:
-        return {
-            "worst_case_growth_rate": float(self.worst_case_growth_rate),
-            "worst_case_at": dict(self.worst_case_at),
-            "time_s": float(self.time_s),
-            "variables": list(self.variables),
-            "settings": dict(self.settings),
-        }
+
+@dataclass(frozen=True)
+class DriftCurve:
+    """Worst (over the tolerance corners) growth rate of one design against the first uncertain axis."""
+
+    label: str
+    r: np.ndarray = field(repr=False)
+    growth_rate_per_s: np.ndarray = field(repr=False)
+    dashed: bool = False
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """Worst case over the optimisation drift samples (nominal corner) on a (mass, damping) grid
+    at one tuning ratio, one TMD; ``worst_growth_rate_per_s`` has shape (n_mass, n_damping)."""
+
+    title: str
+    tuning_ratio: float
+    mass_ratio: np.ndarray = field(repr=False)
+    damping_ratio: np.ndarray = field(repr=False)
+    worst_growth_rate_per_s: np.ndarray = field(repr=False)
+
+
+@dataclass(frozen=True)
+class DesignCurves:
+    """What the design report draws: drift curves, the optimum's root locus, stability maps.
+
+    ``markers`` are (label, mass_ratio, tuning_ratio, damping_ratio) of the optimum (first) and
+    of the baselines with a TMD, for the maps.
+    """
+
+    axis: str
+    drift: tuple[DriftCurve, ...]
+    root_locus_r: np.ndarray = field(repr=False)
+    root_locus: np.ndarray = field(repr=False)  # (N, n_dof) eigenvalues, Im >= 0, sorted by Im
+    maps: tuple[StabilityMap, ...] = ()
+    markers: tuple[tuple[str, float, float, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -48,6 +76,7 @@ class DesignResult:
     ``verification_time_s`` (LAPACK checks) are parts of ``total_time_s``.
     """
 
+    kind: ClassVar[str] = "design_objective"
     objective: str
     x: np.ndarray
     variables: list[dict[str, Any]]
@@ -75,10 +104,13 @@ class DesignResult:
     baselines: tuple[BaselineResult, ...]
     notes: tuple[str, ...]
     reference_frequency_hz: float
-    host: SymbolicModel = field(repr=False, compare=False)
     space: DesignSpace = field(repr=False, compare=False)
-    axes: tuple[UncertainAxis, ...] = field(repr=False, compare=False)
-    corners: np.ndarray = field(repr=False, compare=False)
+    curves: DesignCurves | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def tmds(self) -> tuple[TMD, ...]:
+        """The designed TMDs (SI values and their ratio references)."""
+        return self.space.tmds_at(self.x)
 
     @property
     def total_mass_ratio(self) -> float:
@@ -90,93 +122,43 @@ class DesignResult:
                 return b
         raise KeyError(f"no baseline {name!r}; have {[b.name for b in self.baselines]}")
 
-    def to_summary(self) -> dict[str, Any]:
-        return {
-            "objective": self.objective,
-            "margin_per_s": float(self.margin_per_s),
-            "reference_frequency_hz": float(self.reference_frequency_hz),
-            "variables": list(self.variables),
-            "total_mass_ratio": self.total_mass_ratio,
-            "worst_case_growth_rate": float(self.worst_case_growth_rate),
-            "worst_case_at": dict(self.worst_case_at),
-            "worst_case_tolerance_factors": [float(v) for v in self.worst_case_tolerance_factors],
-            "scenario_worst_growth_rate": float(self.scenario_worst_growth_rate),
-            "solver_status": self.solver_status,
-            "iterations": int(self.iterations),
-            "solver_time_s": float(self.solver_time_s),
-            "total_time_s": float(self.total_time_s),
-            "verification_time_s": float(self.verification_time_s),
-            "sensitivity_time_s": float(self.sensitivity_time_s),
-            "setup_time_s": float(self.setup_time_s),
-            "verified": bool(self.verified),
-            "feasible": bool(self.feasible),
-            "knife_edge": bool(self.knife_edge),
-            "knife_edge_threshold_per_s": float(self.knife_edge_threshold_per_s),
-            "sensitivity": {k: dict(v) for k, v in self.sensitivity.items()},
-            "exchange_rounds": int(self.exchange_rounds),
-            "n_scenarios": int(self.n_scenarios),
-            "n_dense": int(self.n_dense),
-            "multistart": list(self.multistart),
-            "baselines": {b.name: b.to_summary() for b in self.baselines},
-            "notes": list(self.notes),
-        }
 
-    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
-        """Write the figures into ``fig_dir`` and return a Markdown section referencing them."""
-        from .plots import plot_drift_curves, plot_root_locus, plot_stability_map
+@dataclass(frozen=True)
+class DesignStudy:
+    """Every objective's verified design; the first listed is the primary one (``optimised``).
 
-        fig_dir = pathlib.Path(fig_dir)
-        fig_dir.mkdir(parents=True, exist_ok=True)
-        tag = self.objective
-        figs = []
-        if self.axes and self.axes[0].parameter:
-            plot_drift_curves(self, fig_dir / f"design_{tag}_drift.png")
-            figs.append((f"design_{tag}_drift.png", "Worst-case growth rate against the drift factor"))
-            plot_root_locus(self, fig_dir / f"design_{tag}_root_locus.png")
-            figs.append((f"design_{tag}_root_locus.png", "Root locus of the optimum against the drift factor"))
-        if self.space.n_tmd == 1:
-            plot_stability_map(self, fig_dir / f"design_{tag}_map.png")
-            figs.append((f"design_{tag}_map.png", "Worst-case stability map over (mass ratio, damping ratio)"))
-        lines = [f"## Robust TMD design: `{self.objective}`", ""]
-        status = "verified" if self.verified else "NOT verified"
-        lines.append(
-            f"Worst-case growth rate {self.worst_case_growth_rate:.4f} 1/s at "
-            + ", ".join(f"{k} = {v:.4g}" for k, v in self.worst_case_at.items())
-            + f" ({status}, feasible: {self.feasible}, knife edge: {self.knife_edge}); IPOPT "
-            f"`{self.solver_status}` after {self.iterations} iterations, {self.exchange_rounds} exchange "
-            f"round(s), {self.n_scenarios} scenarios, dense check on {self.n_dense} points; "
-            f"optimiser with verification {self.total_time_s:.2f} s (of which IPOPT {self.solver_time_s:.2f} s, "
-            f"LAPACK checks {self.verification_time_s:.2f} s; NLP build {self.setup_time_s:.2f} s and "
-            f"sensitivity report {self.sensitivity_time_s:.2f} s not included)."
-        )
-        lines += ["", "| TMD | mass ratio | tuning ratio | damping ratio | m [kg] | k [N/m] | d [N s/m] | f [Hz] |",
-                  "|---|---|---|---|---|---|---|---|"]
-        for v in self.variables:
-            lines.append(
-                f"| {v['name']} | {v['mass_ratio']:.4f} | {v['tuning_ratio']:.4f} | {v['damping_ratio']:.4f} | "
-                f"{v['m_kg']:.4g} | {v['k_N_per_m']:.4g} | {v['d_N_s_per_m']:.4g} | {v['frequency_hz']:.2f} |"
-            )
-        lines += ["", "| design | worst-case growth rate [1/s] | at | time [s] |", "|---|---|---|---|"]
-        lines.append(
-            f"| optimum (IPOPT + verification) | {self.worst_case_growth_rate:.4f} | {_fmt_at(self.worst_case_at)} | "
-            f"{self.total_time_s:.2f} |"
-        )
-        for b in self.baselines:
-            lines.append(f"| {b.name} | {b.worst_case_growth_rate:.4f} | {_fmt_at(b.worst_case_at)} | {b.time_s:.2f} |")
-        if self.sensitivity:
-            lines += ["", "| variable | step | worst at -step [1/s] | worst at +step [1/s] | degradation [1/s] |",
-                      "|---|---|---|---|---|"]
-            for k, s in self.sensitivity.items():
-                lines.append(
-                    f"| {k} | {100 * s['relative_step']:.1f} %{'' if s['from_tolerance'] else ' (no tolerance)'} | "
-                    f"{s['worst_minus_per_s']:.4f} | {s['worst_plus_per_s']:.4f} | {s['degradation_per_s']:.4f} |"
-                )
-        for n in self.notes:
-            lines += ["", f"- {n}"]
-        for name, caption in figs:
-            lines += ["", f"![{caption}]({rel}/{name})"]
-        return "\n".join(lines) + "\n"
+    ``equal_mass`` is the min-max design at the fixed mass ratio of ``equal_mass_comparison`` and
+    ``equal_mass_seed`` the seed TMD's baseline under the same verification (or None).
+    """
+
+    kind: ClassVar[str] = "design"
+    results: tuple[DesignResult, ...]
+    equal_mass: DesignResult | None = None
+    equal_mass_seed: BaselineResult | None = None
+
+    @property
+    def primary(self) -> DesignResult:
+        return self.results[0]
 
 
-def _fmt_at(at: dict[str, float]) -> str:
-    return ", ".join(f"{k} = {v:.4g}" for k, v in at.items())
+@dataclass(frozen=True)
+class BranchEntry:
+    """The design on one calibration branch."""
+
+    index: int
+    label: str
+    parameters: dict
+    side: str | None
+    design: DesignResult  # primary objective
+    certified_decay_rate_per_s: float | None
+
+
+@dataclass(frozen=True)
+class BranchesStudy:
+    """Designs on every calibration branch side by side; ``disagreements`` says where the
+    recommendations differ from the selected branch's (see :func:`.branches.disagreements`)."""
+
+    kind: ClassVar[str] = "branches"
+    entries: tuple[BranchEntry, ...]
+    selected: int
+    disagreements: tuple[str, ...] = ()

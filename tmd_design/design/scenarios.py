@@ -1,9 +1,10 @@
 """Scenarios of the robust design: uncertain host parameters x TMD manufacturing tolerances.
 
 A scenario fixes every host parameter (one row of the host parameter vector) and one multiplier
-per design variable (the tolerance corner; 1 = nominal). The drift factor ``ky_drift`` scales
-``ky_N_per_m`` (ky = r * ky_nominal); any other uncertain parameter is a host parameter name with
-an absolute range. The factory is "rockit style": axes are declared once, and the same
+per design variable (the tolerance corner; 1 = nominal). The drift factor ``ky_drift`` scales the
+model family's drift target (:mod:`tmd_design.core.drift`: ky for the friction oscillator, the
+structural stiffness of a matrix model); any other uncertain parameter is a host parameter name
+with an absolute range. The factory is "rockit style": axes are declared once, and the same
 declaration yields the sparse optimisation samples and the dense verification grid.
 """
 
@@ -15,12 +16,11 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..core import DRIFT, RATIOS, Drift
 from ..models import SymbolicModel
 
-DRIFT = "ky_drift"
-DRIFT_TARGET = "ky_N_per_m"
 SAMPLINGS = ("uniform", "chebyshev")
-DESIGN_VARIABLES = ("mass_ratio", "tuning_ratio", "damping_ratio")
+DESIGN_VARIABLES = RATIOS
 
 
 def sample_axis(low: float, high: float, count: int, sampling: str = "uniform") -> np.ndarray:
@@ -51,6 +51,10 @@ class UncertainAxis:
     high: float
     samples: int = 21
     sampling: str = "chebyshev"
+
+    def drift(self, drift_target: str) -> Drift:
+        """What this axis varies on a model whose ``ky_drift`` scales ``drift_target``."""
+        return Drift.resolve(self.parameter, drift_target, "factor" if self.parameter == DRIFT else "absolute")
 
     def values(self, count: int | None = None, sampling: str | None = None) -> np.ndarray:
         return sample_axis(self.low, self.high, count or self.samples, sampling or self.sampling)
@@ -123,16 +127,13 @@ def tolerance_corners(relative: Mapping[str, float], n_tmd: int, include_nominal
 
 
 def host_rows(host: SymbolicModel, axis_names: Sequence[str], values: np.ndarray) -> np.ndarray:
-    """Host parameter rows for uncertain values (N, n_u); ``ky_drift`` scales the nominal ky."""
+    """Host parameter rows for uncertain values (N, n_u); ``ky_drift`` scales the drift target."""
     values = np.atleast_2d(np.asarray(values, dtype=float))
     columns: dict[str, np.ndarray] = {}
     for j, name in enumerate(axis_names):
-        if name == DRIFT:
-            host.index(DRIFT_TARGET)
-            columns[DRIFT_TARGET] = values[:, j] * host.nominal[DRIFT_TARGET]
-        else:
-            host.index(name)
-            columns[name] = values[:, j]
+        d = UncertainAxis(name, 0.0, 1.0).drift(host.drift_target)
+        host.index(d.parameter)
+        columns[d.parameter] = d.value(values[:, j], host.nominal[d.parameter])
     if not columns:
         return np.tile(host.parameter_vector(), (values.shape[0], 1))
     return host.parameter_batch(columns)

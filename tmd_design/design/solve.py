@@ -33,7 +33,8 @@ from . import baselines as bl
 from .formulation import EpigraphProblem, FormulationOptions, NLPSolution
 from .result import BaselineResult, DesignResult
 from .scenarios import ScenarioSet, UncertainAxis, point_scenarios, scenario_product, tolerance_corners
-from .space import DesignSpace, TMDBounds
+from .curves import design_curves
+from .space import DesignSpace
 from .verify import Evaluator, Verification, check_points, dense_counts, screen_design, sensitivity, verify_design
 
 FEASIBILITY_SLACK_PER_S = 1e-9
@@ -73,11 +74,9 @@ class Setup:
 
 def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
     """Build the design space, scenario set and the (single) NLP of a spec."""
-    tmds = [
-        TMDBounds(t.name, t.dof, t.bounds("mass_ratio"), t.bounds("tuning_ratio"), t.bounds("damping_ratio"))
-        for t in spec.tmds
-    ]
-    space = DesignSpace.build(host, tmds, spec.reference_frequency_hz)
+    bounds = [(t.name, t.dof, t.bounds("mass_ratio"), t.bounds("tuning_ratio"), t.bounds("damping_ratio"))
+              for t in spec.tmds]
+    space = DesignSpace.build(host, bounds, spec.reference_frequency_hz)
     axes = tuple(UncertainAxis(u.parameter, u.range[0], u.range[1], u.samples, u.sampling) for u in spec.uncertain)
     tol = spec.tolerances.relative()
     corners = tolerance_corners(tol, space.n_tmd) if spec.tolerances.as_scenarios else np.ones((1, 3 * space.n_tmd))
@@ -329,7 +328,7 @@ def _result(s: Setup, objective: str, sol: NLPSolution, v: Verification, scen: S
         sensitivity_time_s=t_sens, setup_time_s=0.0, verified=verified, feasible=feasible,
         knife_edge=knife, knife_edge_threshold_per_s=thr, sensitivity=sens, exchange_rounds=rounds,
         n_scenarios=len(scen), n_dense=v.n_dense, multistart=log, baselines=baselines, notes=tuple(notes),
-        reference_frequency_hz=spec.reference_frequency_hz, host=s.host, space=s.space, axes=s.axes, corners=s.corners,
+        reference_frequency_hz=spec.reference_frequency_hz, space=s.space,
     )
 
 
@@ -406,7 +405,7 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
     if spec.baselines.differential_evolution:
         status("  baseline: differential_evolution", options)
         b = spec.baselines
-        out.append(bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin, b.de_seed, b.de_popsize,
+        out.append(bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin, b.de_random_seed, b.de_popsize,
                          b.de_maxiter, b.de_tol, b.de_atol_per_s))
     return tuple(out)
 
@@ -457,9 +456,10 @@ def design_tmd(host: SymbolicModel, spec: DesignSpec, options: RunOptions = RunO
 
 def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = RunOptions(),
                    objectives: tuple[str, ...] | None = None, with_baselines: bool = True,
-                   designer: Designer | None = None) -> tuple[DesignResult, ...]:
+                   designer: Designer | None = None, with_curves: bool = False) -> tuple[DesignResult, ...]:
     """Every objective of the spec (one setup, one NLP; min_mass reuses the min-max optimum when
-    min_max_growth is among the objectives, else runs it internally and counts its time)."""
+    min_max_growth is among the objectives, else runs it internally and counts its time).
+    ``with_curves`` adds the report's drift curves, root locus and maps (:mod:`.curves`)."""
     objectives = tuple(objectives or spec.objectives)
     t_setup = 0.0
     if designer is None:
@@ -476,5 +476,6 @@ def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = 
         extra = {"setup_time_s": t_setup}
         if with_baselines:
             extra["baselines"] = run_baselines(s, obj, r.total_mass_ratio, options)
-        results[obj] = replace(r, **extra)
+        r = replace(r, **extra)
+        results[obj] = replace(r, curves=design_curves(s, r)) if with_curves else r
     return tuple(results[o] for o in objectives)

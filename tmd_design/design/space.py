@@ -1,4 +1,9 @@
-"""The design space: per TMD (mass_ratio, tuning_ratio, damping_ratio), each bounded or fixed."""
+"""The design space: per TMD (mass_ratio, tuning_ratio, damping_ratio), each bounded or fixed.
+
+The TMDs being designed are :class:`~tmd_design.core.TMD` values at the centre of the box; they
+carry what a design vector cannot: name, DOF, the host mass their mass ratio refers to and the
+reference frequency of the tuning ratio (also the nondimensional time scale of the NLP).
+"""
 
 from __future__ import annotations
 
@@ -7,55 +12,66 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..core import TMD, tmd_si
+from ..core import RATIOS, TMD, tmd_si
 from ..models import SymbolicModel, host_mass, with_tmds
-from .scenarios import DESIGN_VARIABLES
 
-
-@dataclass(frozen=True)
-class TMDBounds:
-    """Bounds of one TMD's ratios; low == high fixes the variable."""
-
-    name: str
-    dof: str
-    mass_ratio: tuple[float, float]
-    tuning_ratio: tuple[float, float]
-    damping_ratio: tuple[float, float]
+DESIGN_VARIABLES = RATIOS
 
 
 @dataclass(frozen=True)
 class DesignSpace:
     """Design vector x = [mass_ratio, tuning_ratio, damping_ratio] per TMD, in TMD order.
 
-    ``omega_ref_rad_per_s`` is the reference frequency of the tuning ratio and of the
-    nondimensional time; ``host_mass_kg`` the mass each TMD's mass ratio refers to.
+    Parameters
+    ----------
+    tmds
+        The TMDs at the centre of the box (their ratios' references are what counts).
+    lower, upper
+        Bounds of x (lower == upper fixes a variable).
     """
 
-    tmds: tuple[TMDBounds, ...]
-    host_mass_kg: tuple[float, ...]
-    omega_ref_rad_per_s: float
+    tmds: tuple[TMD, ...]
+    lower: np.ndarray
+    upper: np.ndarray
 
     @classmethod
-    def build(cls, host: SymbolicModel, tmds: Sequence[TMDBounds], reference_frequency_hz: float) -> "DesignSpace":
-        if not tmds:
+    def build(cls, host: SymbolicModel, bounds: Sequence[tuple[str, str, tuple, tuple, tuple]],
+              reference_frequency_hz: float) -> DesignSpace:
+        """From (name, dof, mass_ratio bounds, tuning_ratio bounds, damping_ratio bounds) per TMD."""
+        if not bounds:
             raise ValueError("at least one TMD is needed")
-        return cls(tuple(tmds), tuple(host_mass(host, t.dof) for t in tmds), 2.0 * np.pi * reference_frequency_hz)
+        lower = np.array([b[k][0] for b in bounds for k in (2, 3, 4)], dtype=float)
+        upper = np.array([b[k][1] for b in bounds for k in (2, 3, 4)], dtype=float)
+        centre = 0.5 * (lower + upper)
+        tmds = tuple(TMD.from_ratios(name, dof, *centre[3 * i: 3 * i + 3], host_mass(host, dof), reference_frequency_hz)
+                     for i, (name, dof, *_) in enumerate(bounds))
+        return cls(tmds, lower, upper)
+
+    @classmethod
+    def fixed(cls, tmds: Sequence[TMD]) -> DesignSpace:
+        """The space holding exactly these TMDs (every variable fixed at their ratios)."""
+        x = np.array([r for t in tmds for r in t.ratios], dtype=float)
+        return cls(tuple(tmds), x, x.copy())
 
     @property
     def n_tmd(self) -> int:
         return len(self.tmds)
 
     @property
+    def host_mass_kg(self) -> tuple[float, ...]:
+        return tuple(t.host_mass_kg for t in self.tmds)
+
+    @property
+    def reference_frequency_hz(self) -> float:
+        return self.tmds[0].reference_frequency_hz
+
+    @property
+    def omega_ref_rad_per_s(self) -> float:
+        return self.tmds[0].reference_omega_rad_per_s
+
+    @property
     def names(self) -> tuple[str, ...]:
         return tuple(f"{t.name}.{v}" for t in self.tmds for v in DESIGN_VARIABLES)
-
-    @property
-    def lower(self) -> np.ndarray:
-        return np.array([getattr(t, v)[0] for t in self.tmds for v in DESIGN_VARIABLES], dtype=float)
-
-    @property
-    def upper(self) -> np.ndarray:
-        return np.array([getattr(t, v)[1] for t in self.tmds for v in DESIGN_VARIABLES], dtype=float)
 
     @property
     def free(self) -> np.ndarray:
@@ -66,6 +82,10 @@ class DesignSpace:
         """Positions of one variable kind (e.g. all mass ratios) in x."""
         j = DESIGN_VARIABLES.index(kind)
         return np.arange(self.n_tmd) * 3 + j
+
+    def bounds_of(self, i: int, kind: str) -> tuple[float, float]:
+        j = 3 * i + DESIGN_VARIABLES.index(kind)
+        return float(self.lower[j]), float(self.upper[j])
 
     def clip(self, x: np.ndarray) -> np.ndarray:
         return np.clip(np.asarray(x, dtype=float), self.lower, self.upper)
@@ -83,35 +103,26 @@ class DesignSpace:
     def si(self, x: np.ndarray) -> list[tuple[float, float, float]]:
         """(m_kg, k_N_per_m, d_N_s_per_m) per TMD."""
         x = np.asarray(x, dtype=float)
-        return [
-            tuple(float(v) for v in tmd_si(*x[3 * i : 3 * i + 3], self.host_mass_kg[i], self.omega_ref_rad_per_s))
-            for i in range(self.n_tmd)
-        ]
+        w = self.omega_ref_rad_per_s
+        return [tuple(float(v) for v in tmd_si(*x[3 * i: 3 * i + 3], t.host_mass_kg, w)) for i, t in enumerate(self.tmds)]
 
-    def attachments(self, x: np.ndarray) -> list[TMD]:
-        f_ref = self.omega_ref_rad_per_s / (2 * np.pi)
-        return [TMD(t.name, t.dof, *mkd, m_host, f_ref) for t, mkd, m_host in zip(self.tmds, self.si(x), self.host_mass_kg)]
+    def tmds_at(self, x: np.ndarray) -> tuple[TMD, ...]:
+        """The TMDs of design vector ``x``."""
+        return tuple(t.with_si(*mkd) for t, mkd in zip(self.tmds, self.si(x)))
 
     def model(self, host: SymbolicModel, x: np.ndarray | None = None) -> SymbolicModel:
         """Host with these TMDs (nominal values from ``x``, default the box centre)."""
-        return with_tmds(host, self.attachments(self.center() if x is None else x))
+        return with_tmds(host, self.tmds_at(self.center() if x is None else x))
 
     def describe(self, x: np.ndarray) -> list[dict[str, float | str]]:
         """Per TMD: ratios and SI values (JSON-ready)."""
         x = np.asarray(x, dtype=float)
         rows = []
         for i, (t, (m, k, d)) in enumerate(zip(self.tmds, self.si(x))):
-            rows.append(
-                {
-                    "name": t.name,
-                    "dof": t.dof,
-                    "mass_ratio": float(x[3 * i]),
-                    "tuning_ratio": float(x[3 * i + 1]),
-                    "damping_ratio": float(x[3 * i + 2]),
-                    "m_kg": m,
-                    "k_N_per_m": k,
-                    "d_N_s_per_m": d,
-                    "frequency_hz": float(x[3 * i + 1] * self.omega_ref_rad_per_s / (2 * np.pi)),
-                }
-            )
+            rows.append({
+                "name": t.name, "dof": t.dof,
+                "mass_ratio": float(x[3 * i]), "tuning_ratio": float(x[3 * i + 1]), "damping_ratio": float(x[3 * i + 2]),
+                "m_kg": m, "k_N_per_m": k, "d_N_s_per_m": d,
+                "frequency_hz": float(x[3 * i + 1] * self.omega_ref_rad_per_s / (2 * np.pi)),
+            })
         return rows

@@ -1,27 +1,23 @@
-"""Pipeline stages ``design`` (the robust TMD per objective) and ``branches`` (the design on every
-calibration branch)."""
+"""Pipeline stage ``design``: the robust TMD per objective; its designs join the catalogue."""
 
 from __future__ import annotations
-
-import dataclasses
 
 from ..context import Context, Outcome
 from ..core import SEED_TMD_RATIOS, TMD, Design
 from ..models import host_mass
 from ..progress import status
-from ..sections import BranchEntry, BranchesSection, DesignSection
 from ..spec.design import DesignSpec
 from ..spec.loader import ProblemError
-from ..spec.problem import Problem
+from .result import DesignStudy
 from .solve import design_tmd, design_tmd_all
 
 
-def run(spec: DesignSpec, ctx: Context) -> DesignSection:
+def run(spec: DesignSpec, ctx: Context) -> DesignStudy:
     """Every objective's verified design (and the equal-mass comparison when asked for)."""
     try:
-        results = design_tmd_all(ctx.host, spec, ctx.options)
+        results = design_tmd_all(ctx.host, spec, ctx.options, with_curves=True)
         if spec.equal_mass_comparison is None:
-            return DesignSection(results)
+            return DesignStudy(results)
         fixed = spec.model_copy(update={
             "objective": "min_max_growth",
             "tmds": tuple(t.model_copy(update={"mass_ratio": spec.equal_mass_comparison}) for t in spec.tmds),
@@ -29,12 +25,12 @@ def run(spec: DesignSpec, ctx: Context) -> DesignSection:
         })
         status(f"  equal-mass comparison at mass ratio {spec.equal_mass_comparison:g}", ctx.options)
         eq = design_tmd(ctx.host, fixed, ctx.options, "min_max_growth", with_baselines=True)
-        return DesignSection(results, eq, eq.baseline("seed_tmd"))
+        return DesignStudy(results, eq, eq.baseline("seed_tmd"))
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"design: {exc.args[0] if exc.args else exc}") from None
 
 
-def outcome(section: DesignSection) -> Outcome:
+def outcome(section: DesignStudy) -> Outcome:
     """A design that is not verified or misses its margin fails the run (later stages still inform)."""
     messages = []
     for res in section.results:
@@ -54,44 +50,12 @@ def seed_tmd(spec: DesignSpec, host) -> Design:
     return Design("seed_tmd", (tmd,))
 
 
-def designs_of(section: DesignSection, spec: DesignSpec, host) -> list[Design]:
+def designs_of(section: DesignStudy, spec: DesignSpec, host) -> list[Design]:
     """``optimised`` (the first objective), one design per objective and ``seed_tmd``."""
     out = [Design("optimised", section.primary.tmds)]
     out += [Design(r.objective, r.tmds) for r in section.results]
     return out + [seed_tmd(spec, host)]
 
 
-def advance(ctx: Context, section: DesignSection) -> Context:
+def advance(ctx: Context, section: DesignStudy) -> Context:
     return ctx.with_designs(designs_of(section, ctx.problem.design, ctx.host))
-
-
-def branches_apply(problem: Problem) -> bool:
-    return (problem.design is not None and problem.calibration is not None
-            and problem.calibration.design_branches == "all")
-
-
-def run_branches(spec: DesignSpec, ctx: Context) -> BranchesSection | None:
-    """The design (with baselines) and its frozen-time certificate on every verified branch."""
-    from ..certificates.stage import frozen_certificate
-
-    cal, section = ctx.results["calibration"], ctx.results.get("design")
-    if section is None or sum(sol.status == "ok" for sol in cal.solutions) <= 1:
-        return None
-    entries = []
-    for k, sol in enumerate(cal.solutions):
-        if sol.status != "ok":
-            continue
-        side = sol.window.side_of_crossing if sol.window is not None else None
-        label = f"branch {k}"
-        bhost = dataclasses.replace(ctx.host, nominal=dict(sol.parameters))
-        if k == cal.selected:
-            res = section.primary
-        else:
-            status(f"  design on {label} ({side})", ctx.options)
-            res = design_tmd(bhost, spec, ctx.options)
-        cert = None
-        if ctx.problem.certificates is not None and ctx.problem.certificates.enabled:
-            cert = frozen_certificate(ctx.problem.certificates, bhost, Design("optimised", res.tmds),
-                                      ctx.reference_frequency_hz(), ctx.options)
-        entries.append(BranchEntry(k, label, dict(sol.parameters), side, res, cert))
-    return BranchesSection(tuple(entries), cal.selected)

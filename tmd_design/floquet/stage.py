@@ -5,25 +5,25 @@ from __future__ import annotations
 import numpy as np
 
 from ..context import Context
-from ..core import Drift
 from ..models import with_tmds
 from ..spec.floquet import FloquetSpec
 from ..spec.loader import ProblemError
-from .solver import FloquetMap, FloquetResult, FloquetSolver, FloquetStudies, floquet_map
+from .result import FloquetMap, FloquetResult, FloquetStudies
+from .solver import FloquetSolver, floquet_map
 
 
 def run_one(spec: FloquetSpec, ctx: Context) -> tuple[FloquetResult | None, FloquetMap | None]:
+    """The point result and/or the map of one study (the solver resolves the drift on the model)."""
     model = with_tmds(ctx.host, list(ctx.catalogue.get(spec.design).tmds))
-    drift = Drift.resolve(spec.parameter, model.drift_target, spec.kind)
     point = None
     if spec.point is not None:
-        solver = FloquetSolver(model, drift.parameter, drift.kind, dict(spec.set), spec.rtol, spec.method)
+        solver = FloquetSolver(model, spec.parameter, spec.kind, dict(spec.set), spec.rtol, spec.method)
         point = solver.solve(spec.r0, spec.point.amplitude, spec.point.frequency_hz)
     fmap = None
     if spec.amplitudes is not None:
         a = np.linspace(*spec.amplitudes.range, spec.amplitudes.points)
         f = np.linspace(*spec.frequencies_hz.range, spec.frequencies_hz.points)
-        fmap = floquet_map(model, drift.parameter, spec.r0, a, f, drift.kind, dict(spec.set), ctx.options, spec.rtol,
+        fmap = floquet_map(model, spec.parameter, spec.r0, a, f, spec.kind, dict(spec.set), ctx.options, spec.rtol,
                            spec.method, label=f"{spec.name} ({spec.design})")
     return point, fmap
 

@@ -31,14 +31,17 @@ Method, in order:
    with ``growing = False``.
 
 Amplitudes and the fitted curve are finally computed by linear least squares on the original
-(undecimated) samples with the refined poles. I/O (:func:`load_signal`) and plotting
-(:func:`plot_identification`) are separate from the computation (:func:`identify_signal`).
+(undecimated) samples with the refined poles, together with the data of the figure (envelope of
+the dominant part, spectrum). I/O (:func:`load_signal`) and drawing
+(:mod:`tmd_design.report.render.identification`) are separate from the computation
+(:func:`identify_signal`).
 """
 
 from __future__ import annotations
 
 import math
 import pathlib
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import linalg, optimize
@@ -119,6 +122,36 @@ def identify_signal(
     -------
     IdentifiedMode
     """
+    t, x, fs = _window(t_or_fs, x, t_start_s, t_end_s, source)
+    # Time from the window start: the amplitudes refer to it.
+    fit = _fit(x, t - t[0], fs, max_frequency_hz, model_order, max_order, source)
+    return _mode(fit, t, min_energy_fraction, source, channel)
+
+
+@dataclass(frozen=True)
+class _Fit:
+    """The refined poles of one window and the samples they were fitted on.
+
+    ``x, tau, fs``: the original window (tau from its start); ``y, tau_y, fs_y``: the decimated one;
+    ``cov``: covariance of (sigma, omega) per oscillatory pole; ``on_original``: which samples the
+    refinement used.
+    """
+
+    x: np.ndarray
+    tau: np.ndarray
+    fs: float
+    y: np.ndarray
+    tau_y: np.ndarray
+    fs_y: float
+    osc: np.ndarray
+    real: np.ndarray
+    cov: np.ndarray
+    order: int
+    on_original: bool
+
+
+def _window(t_or_fs, x, t_start_s: float | None, t_end_s: float | None, source: str):
+    """Checked samples of the analysis window: (t [s], x, sample rate [Hz])."""
     x = np.asarray(x, dtype=float)
     if x.ndim != 1:
         raise SignalError(f"{source}: expected one channel (1-D samples), found shape {x.shape}")
@@ -140,9 +173,12 @@ def identify_signal(
         raise SignalError(
             f"{source}: window [{lo:.6g}, {hi:.6g}] s holds {int(sel.sum())} samples, at least {MIN_SAMPLES} are needed"
         )
-    t, x = t[sel], x[sel]
-    tau = t - t[0]  # amplitudes refer to the window start
+    return t[sel], x[sel], fs
 
+
+def _fit(x: np.ndarray, tau: np.ndarray, fs: float, max_frequency_hz: float | None, model_order: int | None,
+         max_order: int, source: str) -> _Fit:
+    """Band, decimation, matrix pencil, significance test and refinement (steps 1 to 4)."""
     f_max = _analysis_band(x, fs, max_frequency_hz, source)
     y, tau_y, fs_y = _decimate_valid(x, tau, fs, f_max)
     if y.size < MIN_SAMPLES:
@@ -159,9 +195,33 @@ def identify_signal(
     # refined on the decimated samples to bound the cost.
     on_original = x.size <= MAX_REFINE_SAMPLES
     osc, real, cov = _refine(x, tau, osc, real) if on_original else _refine(y, tau_y, osc, real)
+    return _Fit(x, tau, fs, y, tau_y, fs_y, osc, real, cov, order, on_original)
 
-    # Amplitudes, energies and the fit on the original samples.
-    B = _basis(tau, osc, real)
+
+def _dominant(energy: np.ndarray, osc: np.ndarray, min_energy_fraction: float) -> tuple[int, bool]:
+    """Index of the dominant mode (step 5) and whether it grows."""
+    significant = energy >= min_energy_fraction * energy.max()
+    growing = significant & (osc.real > 0)
+    if growing.any():
+        pool = np.flatnonzero(growing)
+        return int(pool[np.argmax(energy[pool])]), True
+    # The least-damped energetic mode is the one closest to instability.
+    pool = np.flatnonzero(significant)
+    return int(pool[np.argmax(osc.real[pool])]), False
+
+
+def _noise_scale(fit: _Fit, resid: np.ndarray, f_d: float) -> float:
+    """Coloured noise: the residual density near f_d over its mean, on the samples refined on."""
+    if fit.on_original:
+        return _local_noise_ratio(resid, fit.fs, f_d)
+    By = _basis(fit.tau_y, fit.osc, fit.real)
+    return _local_noise_ratio(fit.y - By @ linalg.lstsq(By, fit.y, lapack_driver="gelsy")[0], fit.fs_y, f_d)
+
+
+def _mode(fit: _Fit, t: np.ndarray, min_energy_fraction: float, source: str, channel: str | None) -> IdentifiedMode:
+    """Amplitudes, the fit and the dominant mode with its standard errors, on the original samples."""
+    x, osc = fit.x, fit.osc
+    B = _basis(fit.tau, osc, fit.real)
     coef, *_ = linalg.lstsq(B, x, lapack_driver="gelsy")
     fitted = B @ coef
     resid = x - fitted
@@ -169,57 +229,58 @@ def identify_signal(
     comps = _oscillatory_components(B, coef, n_osc)
     energy = np.array([float(c @ c) for c in comps])
     amp = np.hypot(coef[1 : 1 + 2 * n_osc : 2], coef[2 : 2 + 2 * n_osc : 2])
+    d, growing = _dominant(energy, osc, min_energy_fraction)
 
-    significant = energy >= min_energy_fraction * energy.max()
-    growing = significant & (osc.real > 0)
-    if growing.any():
-        pool = np.flatnonzero(growing)
-        d = int(pool[np.argmax(energy[pool])])
-    else:  # the least-damped energetic mode is the one closest to instability
-        pool = np.flatnonzero(significant)
-        d = int(pool[np.argmax(osc.real[pool])])
-
-    # Coloured noise: scale the white-noise covariance by the residual density near f_d.
     f_d = osc[d].imag / (2 * np.pi)
-    if on_original:
-        scale = _local_noise_ratio(resid, fs, f_d)
-    else:
-        By = _basis(tau_y, osc, real)
-        scale = _local_noise_ratio(y - By @ linalg.lstsq(By, y, lapack_driver="gelsy")[0], fs_y, f_d)
-    var_sigma = cov[2 * d, 2 * d] * scale
-    var_omega = cov[2 * d + 1, 2 * d + 1] * scale
+    scale = _noise_scale(fit, resid, f_d)
+    var_sigma = fit.cov[2 * d, 2 * d] * scale
+    var_omega = fit.cov[2 * d + 1, 2 * d + 1] * scale
 
-    order_f = np.argsort(osc.imag)
     all_modes = tuple(
-        (float(osc[k].imag / (2 * np.pi)), float(osc[k].real), float(amp[k])) for k in order_f
+        (float(osc[k].imag / (2 * np.pi)), float(osc[k].real), float(amp[k])) for k in np.argsort(osc.imag)
     )
-    modal = fitted - coef[0]
-    p_sig = float(np.mean(modal**2))
+    p_sig = float(np.mean((fitted - coef[0]) ** 2))
     p_noise = float(np.mean(resid**2))
     lam_d = osc[d]
+    spectrum_hz, spectrum = _spectrum(x, fit.fs, float(coef[0]), all_modes, float(f_d))
     return IdentifiedMode(
         frequency_hz=float(f_d),
-        growth_rate=float(lam_d.real),
+        growth_rate_per_s=float(lam_d.real),
         frequency_std_hz=float(math.sqrt(max(var_omega, 0.0)) / (2 * np.pi)),
-        growth_rate_std=float(math.sqrt(max(var_sigma, 0.0))),
+        growth_rate_std_per_s=float(math.sqrt(max(var_sigma, 0.0))),
         damping_ratio_classical=float(-lam_d.real / abs(lam_d)),
         all_modes=all_modes,
         source=source,
         channel=channel,
-        window=(float(t[0]), float(t[-1])),
-        growing=bool(growing.any()),
+        window_s=(float(t[0]), float(t[-1])),
+        growing=growing,
         amplitude=float(amp[d]),
         offset=float(coef[0]),
-        sample_rate_hz=float(fs),
-        analysis_rate_hz=float(fs_y),
-        model_order=int(order),
+        sample_rate_hz=float(fit.fs),
+        analysis_rate_hz=float(fit.fs_y),
+        model_order=int(fit.order),
         residual_rms=float(math.sqrt(p_noise)),
         snr_db=float(10 * math.log10(p_sig / p_noise)) if p_noise > 0 else float("inf"),
         t_s=t,
         x=x,
         fitted=fitted,
         dominant_component=comps[d],
+        # The dominant mode isolated (offset and the other fitted modes removed), for its envelope.
+        dominant_envelope=np.abs(sps.hilbert(x - (fitted - comps[d]))),
+        spectrum_hz=spectrum_hz,
+        spectrum=spectrum,
     )
+
+
+def _spectrum(x: np.ndarray, fs: float, offset: float, all_modes, f_d: float) -> tuple[np.ndarray, np.ndarray]:
+    """Hann amplitude spectrum of the window without its offset, up to the band the figure shows."""
+    n = x.size
+    w = np.hanning(n)
+    amp = np.abs(np.fft.rfft((x - offset) * w)) * 2 / w.sum()
+    f = np.fft.rfftfreq(n, 1 / fs)
+    f_top = min(fs / 2, max(2.5 * max(m[0] for m in all_modes), 3 * f_d))
+    keep = f <= f_top
+    return f[keep], amp[keep]
 
 
 def _analysis_band(x: np.ndarray, fs: float, max_frequency_hz: float | None, source: str) -> float:

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 from ..context import Context
-from ..sections import IdentificationSection
 from ..spec.loader import ProblemError
 from ..spec.problem import Problem
+from ..spec.signal import SignalSource
 from .pencil import identify_source
-from .result import SignalError
+from .result import IdentificationResult, SignalError, identification_result
 
 
 def applies(problem: Problem) -> bool:
@@ -15,8 +15,11 @@ def applies(problem: Problem) -> bool:
     return bool(problem.identify) or (cal is not None and cal.target.signal is not None)
 
 
-def run(spec, ctx: Context) -> IdentificationSection:
-    """Every ``identify`` signal (``spec``), then the calibration's signal target (last) if any."""
+def run(spec: list[SignalSource], ctx: Context) -> IdentificationResult:
+    """Every ``identify`` signal (``spec``), then the calibration's signal target (last) if any.
+
+    An explicit calibration target (numbers, not a signal) is compared with every mode.
+    """
     problem = ctx.problem
     sources = [(f"identify[{i}]", s) for i, s in enumerate(spec)]
     target = problem.calibration.target if problem.calibration is not None else None
@@ -31,4 +34,4 @@ def run(spec, ctx: Context) -> IdentificationSection:
     f = g = None
     if target is not None and target.signal is None:
         f, g = target.resolved()
-    return IdentificationSection(tuple(modes), f, g)
+    return identification_result(tuple(modes), f, g)

@@ -2,7 +2,7 @@
 
 from .result import DesignOutcome, MonteCarloResult
 from .run import NO_TMD, design_value, run_monte_carlo
-from .sampling import Samples, draw, lognormal_log_parameters, to_marginal
+from .sampling import Samples, correlation_matrix, draw, lognormal_log_parameters, to_marginal
 from .statistics import Influence, clopper_pearson_interval, influence, proportion_interval, wilson_interval
 
 __all__ = [
@@ -12,6 +12,7 @@ __all__ = [
     "MonteCarloResult",
     "Samples",
     "clopper_pearson_interval",
+    "correlation_matrix",
     "design_value",
     "draw",
     "influence",

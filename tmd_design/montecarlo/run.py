@@ -16,7 +16,7 @@ from ..spec.montecarlo import MonteCarloSpec
 from ..stability import neutral_tolerance, spectral_abscissa
 from .result import DesignOutcome, MonteCarloResult
 from .sampling import Samples, correlation_matrix, draw
-from .statistics import influence, proportion_interval
+from .statistics import distribution_summary, influence, proportion_interval
 
 NO_TMD = "no TMD"
 
@@ -79,9 +79,9 @@ def _outcome(name: str, space: ParameterSpace, overrides: Mapping[str, float], s
         s0 = 0.0 if abs(s0) <= neutral_tolerance(A) else s0
     names = [samples.names[j] for j in use]
     infl = influence(samples.values[valid][:, use], names, sigma[valid], unstable[valid]) if n_valid else ()
-    return DesignOutcome(name, dict(overrides), tuple(samples.names[j] for j in use), sigma, unstable, valid, p,
+    return DesignOutcome(name, dict(overrides), tuple(names), sigma, unstable, valid, p,
                          proportion_interval(k, n_valid, spec.confidence, spec.interval), s0, infl,
-                         time.perf_counter() - t0)
+                         distribution_summary(sigma[valid]), time.perf_counter() - t0)
 
 
 def run_monte_carlo(
@@ -129,7 +129,7 @@ def run_monte_carlo(
         cases.append((name, s, {**common, **dict(ov)}))
     if host_space is not None:
         cases.append((NO_TMD, host_space, {k: v for k, v in spec.set.items() if k in host_space.names}))
-    samples = draw(spec.parameters, spec.samples, spec.seed, correlation_matrix(spec))
+    samples = draw(spec.parameters, spec.samples, spec.random_seed, correlation_matrix(spec))
     own = executor is None
     ex = _executor(spec, options) if own else executor
     try:
@@ -142,5 +142,5 @@ def run_monte_carlo(
     params = tuple(d.model_dump() for d in spec.parameters)
     run = {"executor": described, "time_s": time.perf_counter() - t0,
            "evaluations": int(spec.samples * len(cases)), "design_time_s": [o.time_s for o in outcomes]}
-    return MonteCarloResult(spec.name, params, correlation_matrix(spec), samples.values, spec.seed, spec.confidence,
-                            spec.interval, outcomes, run, spec.description, spec.histogram_bins)
+    return MonteCarloResult(spec.name, params, correlation_matrix(spec), samples.values, spec.random_seed,
+                            spec.confidence, spec.interval, outcomes, run, spec.description, spec.histogram_bins)

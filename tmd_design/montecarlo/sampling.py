@@ -1,8 +1,8 @@
 """Samples of the uncertain parameters: a Gaussian copula with the requested marginals.
 
-All samples are drawn up front from ``numpy.random.default_rng(seed)``, so they do not depend on
-where they are evaluated. Row i of a run with N samples equals row i of any run with more samples
-and the same seed (the generator fills the (N, n) array row by row).
+All samples are drawn up front from ``numpy.random.default_rng(random_seed)``, so they do not
+depend on where they are evaluated. Row i of a run with N samples equals row i of any run with
+more samples and the same random seed (the generator fills the (N, n) array row by row).
 
 Correlation: standard normals Z (N, n) are correlated as Z L^T with L the Cholesky factor of R,
 then each column is mapped to its marginal (normal: mean + std z; lognormal: exp(m + s z); uniform:
@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.special import ndtr
 
-from ..spec.montecarlo import LognormalSpec, NormalSpec, UniformSpec, check_correlation
+from ..spec.montecarlo import LognormalSpec, MonteCarloSpec, NormalSpec, UniformSpec, check_correlation
 
 Distribution = UniformSpec | NormalSpec | LognormalSpec
 
@@ -33,7 +33,7 @@ class Samples:
     relative: tuple[bool, ...]
 
 
-def correlation_matrix(spec) -> np.ndarray:
+def correlation_matrix(spec: MonteCarloSpec) -> np.ndarray:
     """The correlation matrix of a Monte Carlo spec's parameters (identity when none is given)."""
     n = len(spec.parameters)
     return np.eye(n) if spec.correlation is None else np.array(spec.correlation, dtype=float)
@@ -57,21 +57,21 @@ def to_marginal(z: np.ndarray, dist: Distribution) -> np.ndarray:
     raise TypeError(f"unknown distribution {dist!r}")
 
 
-def correlated_normals(n_samples: int, correlation: np.ndarray, seed: int) -> np.ndarray:
+def correlated_normals(n_samples: int, correlation: np.ndarray, random_seed: int) -> np.ndarray:
     """(N, n) standard normals with correlation matrix ``correlation`` (checked)."""
     R = np.asarray(correlation, dtype=float)
     check_correlation(R, R.shape[0])
-    Z = np.random.default_rng(seed).standard_normal((n_samples, R.shape[0]))
+    Z = np.random.default_rng(random_seed).standard_normal((n_samples, R.shape[0]))
     if np.array_equal(R, np.eye(R.shape[0])):
         return Z
     return Z @ np.linalg.cholesky(R).T
 
 
-def draw(distributions: Sequence[Distribution], n_samples: int, seed: int,
+def draw(distributions: Sequence[Distribution], n_samples: int, random_seed: int,
          correlation: np.ndarray | None = None) -> Samples:
     """Draw ``n_samples`` rows of the parameters, correlated through a Gaussian copula."""
     n = len(distributions)
     R = np.eye(n) if correlation is None else np.asarray(correlation, dtype=float)
-    Z = correlated_normals(n_samples, R, seed)
+    Z = correlated_normals(n_samples, R, random_seed)
     values = np.column_stack([to_marginal(Z[:, j], d) for j, d in enumerate(distributions)])
     return Samples(tuple(d.parameter for d in distributions), values, tuple(d.relative for d in distributions))

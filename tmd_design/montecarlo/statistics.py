@@ -8,8 +8,6 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import binomtest, norm, spearmanr
 
-from ..jsonsafe import json_float as _num
-
 QUANTILES = (0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99)
 
 
@@ -58,15 +56,6 @@ class Influence:
     @property
     def quartile_difference(self) -> float:
         return self.p_unstable_top_quartile - self.p_unstable_bottom_quartile
-
-    def to_summary(self) -> dict:
-        return {
-            "parameter": self.parameter,
-            "spearman_rho": _num(self.spearman_rho),
-            "p_unstable_bottom_quartile": _num(self.p_unstable_bottom_quartile),
-            "p_unstable_top_quartile": _num(self.p_unstable_top_quartile),
-            "quartile_difference": _num(self.quartile_difference),
-        }
 
 
 def influence(X: np.ndarray, names: Sequence[str], sigma: np.ndarray, unstable: np.ndarray) -> tuple[Influence, ...]:

@@ -28,7 +28,7 @@ from .pi_groups import (
     undamped_flutter_pi1,
 )
 from .result import CollapseCase, CollapseCheck, DesignMap, MarkedPoint, PiMap
-from .scales import NondimensionalProblem, NondimTMD
+from .scales import NondimensionalProblem
 
 
 def _slice_state_matrices(problem: NondimensionalProblem, pi1, pi2, base: tuple | None = None) -> np.ndarray:
@@ -157,7 +157,7 @@ def design_map(
     sigma = np.empty((n, n))
     for i, z in enumerate(progress(zeta, "TMD design map", options)):
         A = np.stack([
-            host.with_tmds([NondimTMD("tmd", dof, float(m), tuning_ratio, float(z))]).state_matrix() for m in mr
+            host.with_tmds([host.scales.tmd("tmd", dof, m, tuning_ratio, z)]).state_matrix() for m in mr
         ])
         sigma[i] = np.linalg.eigvals(A).real.max(axis=-1)
     marks = [MarkedPoint(f"{t.name} (problem)", t.mass_ratio, t.damping_ratio)
@@ -231,7 +231,7 @@ def _case(label: str, base: NondimensionalProblem, rest, options: RunOptions) ->
 def collapse_check(
     problem: NondimensionalProblem,
     n_samples: int,
-    seed: int,
+    random_seed: int,
     options: RunOptions,
     coupling_ratio_range: tuple[float, float] = (0.05, 2.0),
     alpha_deg_range: tuple[float, float] = (10.0, 80.0),
@@ -246,14 +246,14 @@ def collapse_check(
     given (damping and TMDs) are checked; spreads of growth rate and onset are reported.
     """
     g = pi_groups(problem)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(random_seed)
     rest = [_sample_rest(rng, g.pi2, families, i, coupling_ratio_range, alpha_deg_range, contact_ratio_range)
             for i in range(n_samples)]
     undamped = problem.with_tmds(()).with_host(Dx=0.0, Dy=0.0)
     cases = (_case("undamped host", undamped, rest, options), _case("as given", problem, rest, options))
     return CollapseCheck(
         n_samples=n_samples,
-        seed=seed,
+        random_seed=random_seed,
         coupling_ratio_range=tuple(coupling_ratio_range),
         alpha_deg_range=tuple(alpha_deg_range),
         contact_ratio_range=tuple(contact_ratio_range),

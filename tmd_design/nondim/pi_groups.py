@@ -34,26 +34,27 @@ Pi1_divergence = K22* (Pi3^2 - Pi2^2) / Pi3, for a slice with Pi3 and K22* held 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .scales import NondimensionalProblem, NondimTMD, stiffness_entries
+from ..core import TMD
+from .scales import NondimensionalProblem, ReferenceScales, stiffness_entries
 
 
-@dataclass(frozen=True)
-class CanonicalTMD:
-    """A TMD in the w2 time scale: tuning_ratio is w_t / w2 (not w_t / w0)."""
-
-    dof: str
-    mass_ratio: float
-    tuning_ratio: float
-    damping_ratio: float
+def canonical_tmd(tmd: TMD, frequency_scale: float) -> TMD:
+    """``tmd`` in the w2 time scale: its tuning ratio refers to w2 = ``frequency_scale`` w0 (the
+    reference frequency scaled), so ``tuning_ratio`` is w_t / w2; mass and damping ratios stay."""
+    return replace(tmd, reference_frequency_hz=frequency_scale * tmd.reference_frequency_hz)
 
 
 @dataclass(frozen=True)
 class PiGroups:
-    """The seed's groups, the missing ones, and the complete (canonical) set of one problem."""
+    """The seed's groups, the missing ones, and the complete (canonical) set of one problem.
+
+    ``tmds_seed`` are the problem's TMDs (ratios to m and w0); ``tmds_canonical`` the same TMDs
+    with their tuning ratios referred to w2 (:func:`canonical_tmd`).
+    """
 
     family: str
     pi1: float
@@ -69,31 +70,8 @@ class PiGroups:
     Dy: float
     delta_x: float
     delta_y: float
-    tmds_seed: tuple[NondimTMD, ...]
-    tmds_canonical: tuple[CanonicalTMD, ...]
-
-    def to_summary(self) -> dict:
-        return {
-            "family": self.family,
-            "pi1_mu_KN": self.pi1,
-            "pi2_frequency_ratio": self.pi2,
-            "pi3_coupling_spring_ratio": self.pi3,
-            "friction_ratio_pi1_over_K22": self.friction_ratio,
-            "coupling_product_kappa": self.coupling_product,
-            "frequency_scale_w2_over_w0": self.frequency_scale,
-            "K11": self.K11,
-            "K22": self.K22,
-            "KN": self.KN,
-            "Dx": self.Dx,
-            "Dy": self.Dy,
-            "delta_x_Dx_over_sqrtK22": self.delta_x,
-            "delta_y_Dy_over_sqrtK22": self.delta_y,
-            "tmds": [
-                {"name": s.name, "dof": s.dof, "mass_ratio": s.mass_ratio, "tuning_ratio_w0": s.tuning_ratio,
-                 "tuning_ratio_w2": c.tuning_ratio, "damping_ratio": s.damping_ratio}
-                for s, c in zip(self.tmds_seed, self.tmds_canonical)
-            ],
-        }
+    tmds_seed: tuple[TMD, ...]
+    tmds_canonical: tuple[TMD, ...]
 
 
 def pi_groups(problem: NondimensionalProblem) -> PiGroups:
@@ -120,9 +98,7 @@ def pi_groups(problem: NondimensionalProblem) -> PiGroups:
         delta_x=problem.host["Dx"] / om2,
         delta_y=problem.host["Dy"] / om2,
         tmds_seed=problem.tmds,
-        tmds_canonical=tuple(
-            CanonicalTMD(t.dof, t.mass_ratio, t.tuning_ratio / om2, t.damping_ratio) for t in problem.tmds
-        ),
+        tmds_canonical=tuple(canonical_tmd(t, om2) for t in problem.tmds),
     )
 
 
@@ -189,9 +165,11 @@ def slice_point(problem: NondimensionalProblem, pi1: float, pi2: float) -> Nondi
 
 def realise_seed_groups(
     family: str, pi1: float, pi2: float, Ks: float, alpha_deg: float, KN: float | None,
-    Dx: float, Dy: float, tmds: Sequence[NondimTMD], scales,
+    Dx: float, Dy: float, tmds: Sequence[TMD], scales: ReferenceScales,
 ) -> NondimensionalProblem:
-    """A problem with the seed's groups (Pi1, Pi2, D_i, m_R, gamma, zeta) and free Ks, alpha, KN."""
+    """A problem with the seed's groups (Pi1, Pi2, D_i, m_R, gamma, zeta) and free Ks, alpha, KN.
+
+    ``tmds`` refer to ``scales`` (e.g. :attr:`PiGroups.tmds_seed` of a problem on them)."""
     host = {"Kx": 0.0, "Ky": 1.0, "Ks": Ks, "alpha_deg": alpha_deg, "mu": 0.0, "Dx": Dx, "Dy": Dy}
     if family == "contact":
         host["KN"] = float(KN)
@@ -201,12 +179,13 @@ def realise_seed_groups(
 
 def realise_canonical_groups(
     family: str, pi2: float, kappa: float, Ks: float, alpha_deg: float, KN: float | None,
-    delta_x: float, delta_y: float, tmds: Sequence[CanonicalTMD], scales,
+    delta_x: float, delta_y: float, tmds: Sequence[TMD], scales: ReferenceScales,
 ) -> NondimensionalProblem:
     """A problem with the complete set (Pi2, kappa, delta_i, m_R, gamma/sqrt(K22), zeta) fixed.
 
-    Ks, alpha (and KN) are free; mu follows from kappa = Pi3 (Pi3 - mu KN / K22), which needs
-    Pi3 != 0."""
+    ``tmds`` are canonical (tuning ratios to w2, :attr:`PiGroups.tmds_canonical`); the new
+    problem's TMDs keep their ratios m_R, w_t / w2 and zeta_t on its own w2. Ks, alpha (and KN)
+    are free; mu follows from kappa = Pi3 (Pi3 - mu KN / K22), which needs Pi3 != 0."""
     host = {"Kx": 0.0, "Ky": 1.0, "Ks": Ks, "alpha_deg": alpha_deg, "mu": 0.0, "Dx": 0.0, "Dy": 0.0}
     if family == "contact":
         host["KN"] = float(KN)
@@ -216,9 +195,6 @@ def realise_canonical_groups(
         raise ValueError("kappa cannot be set without a coupling spring (Pi3 = 0)")
     om2 = g.frequency_scale
     friction_ratio = (g.pi3**2 - kappa) / g.pi3
-    nd = tuple(
-        NondimTMD(f"tmd{i + 1}", t.dof, t.mass_ratio, t.tuning_ratio * om2, t.damping_ratio)
-        for i, t in enumerate(tmds)
-    )
+    nd = tuple(scales.tmd(t.name, t.dof, t.mass_ratio, t.tuning_ratio * om2, t.damping_ratio) for t in tmds)
     moved = slice_point(probe, friction_ratio * g.K22, pi2)
     return moved.with_host(Dx=delta_x * om2, Dy=delta_y * om2).with_tmds(nd)

@@ -11,6 +11,12 @@ and each TMD is given by m_R = m_t/m, gamma = sqrt(k_t/m_t)/w0 and zeta_t = d_t/
 K_TMD* = m_R gamma^2, D_TMD* = 2 zeta_t gamma m_R. The stiffness matrix follows the mechanics of
 :mod:`tmd_design.models.friction_2dof` (K12* = -Ks s c + mu KN, K21* = -Ks s c; the seed prints
 +0.5 Ks in K12*, which is not symmetric at mu = 0).
+
+TMDs are the one :class:`~tmd_design.core.TMD` type, in SI, referred to the problem's scales:
+host_mass_kg = m and reference_frequency_hz = w0 / (2 pi). Their ratios (``TMD.ratios``) are then
+exactly the groups m_R, gamma, zeta_t above, so no second, nondimensional TMD type is stored;
+:meth:`ReferenceScales.tmd` builds one from its groups and :meth:`ReferenceScales.refer` re-refers
+an SI TMD (same m, k, d) to the scales.
 """
 
 from __future__ import annotations
@@ -23,14 +29,15 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
-from ..core import TMD, tmd_ratios, tmd_si
-from ..models import SymbolicModel, state_matrix
+from ..core import TMD
+from ..models import SymbolicModel, stamp_tmd, state_matrix
 from ..models.friction_2dof import NORMAL_FORCE_MODELS
 
 #: Host groups of the nondimensional model, in parameter-vector order (KN only for "contact").
 HOST_GROUPS = ("Kx", "Ky", "Ks", "alpha_deg", "mu", "Dx", "Dy")
 TMD_GROUPS = ("mass_ratio", "tuning_ratio", "damping_ratio")
 DOFS = ("x", "y")
+NONDIMENSIONAL_FAMILY = "friction_2dof_nondimensional"
 
 
 @dataclass(frozen=True)
@@ -49,38 +56,46 @@ class ReferenceScales:
         """Damping scale m w0."""
         return self.m_kg * self.omega0_rad_per_s
 
+    @property
+    def reference_frequency_hz(self) -> float:
+        """w0 / (2 pi): the reference of the TMD tuning ratios."""
+        return self.omega0_rad_per_s / (2.0 * math.pi)
 
-@dataclass(frozen=True)
-class NondimTMD:
-    """One TMD in nondimensional form (ratios to the host mass m and to w0)."""
+    def tmd(self, name: str, dof: str, mass_ratio: float, tuning_ratio: float, damping_ratio: float) -> TMD:
+        """The SI TMD with groups m_R = ``mass_ratio``, gamma = ``tuning_ratio`` (w_t / w0) and
+        zeta_t = ``damping_ratio`` on these scales."""
+        return TMD.from_ratios(name, dof, float(mass_ratio), float(tuning_ratio), float(damping_ratio), self.m_kg,
+                               self.reference_frequency_hz)
 
-    name: str
-    dof: str
-    mass_ratio: float
-    tuning_ratio: float
-    damping_ratio: float
+    def refer(self, tmd: TMD) -> TMD:
+        """``tmd`` (same SI m, k, d) with its ratios referred to these scales."""
+        return replace(tmd, host_mass_kg=float(self.m_kg), reference_frequency_hz=self.reference_frequency_hz)
 
-    def stiffness(self) -> float:
-        """K_TMD* = m_R gamma^2."""
-        return self.mass_ratio * self.tuning_ratio**2
+    def refers(self, tmd: TMD) -> bool:
+        """Whether ``tmd``'s ratios are referred to these scales."""
+        return tmd.host_mass_kg == self.m_kg and tmd.reference_frequency_hz == self.reference_frequency_hz
 
-    def damping(self) -> float:
-        """D_TMD* = 2 zeta gamma m_R."""
-        return 2.0 * self.damping_ratio * self.tuning_ratio * self.mass_ratio
+
+def tmd_stiffness_damping(tmd: TMD) -> tuple[float, float]:
+    """(K_TMD*, D_TMD*) = (m_R gamma^2, 2 zeta gamma m_R) from the TMD's ratios."""
+    mr, g, z = tmd.ratios
+    return mr * g**2, 2.0 * z * g * mr
 
 
 @dataclass(frozen=True)
 class NondimensionalProblem:
     """A friction-oscillator problem in nondimensional variables, with the scales to invert it.
 
+    ``family`` is the friction oscillator's normal-force variant (``"springs"`` or ``"contact"``).
     ``host`` maps the groups of :data:`HOST_GROUPS` (plus ``KN`` for ``family == "contact"``) to
-    numbers; in the springs family KN = Ky + Ks sin^2 a is derived, not stored.
+    numbers; in the springs family KN = Ky + Ks sin^2 a is derived, not stored. ``tmds`` are SI
+    TMDs referred to ``scales`` (see the module docstring; :meth:`ReferenceScales.refer`).
     """
 
     family: str
     scales: ReferenceScales
     host: Mapping[str, float]
-    tmds: tuple[NondimTMD, ...] = ()
+    tmds: tuple[TMD, ...] = ()
 
     def __post_init__(self) -> None:
         if self.family not in NORMAL_FORCE_MODELS:
@@ -93,6 +108,10 @@ class NondimensionalProblem:
         for t in self.tmds:
             if t.dof not in DOFS:
                 raise ValueError(f"TMD {t.name!r} on unknown DOF {t.dof!r}; DOFs: x, y")
+            if not self.scales.refers(t):
+                raise ValueError(f"TMD {t.name!r}: its ratios refer to host mass {t.host_mass_kg} kg and "
+                                 f"{t.reference_frequency_hz} Hz, not to the scales (m = {self.scales.m_kg} kg, "
+                                 f"w0 / 2 pi = {self.scales.reference_frequency_hz} Hz); use scales.refer(tmd)")
         object.__setattr__(self, "host", MappingProxyType({k: float(v) for k, v in self.host.items()}))
         object.__setattr__(self, "tmds", tuple(self.tmds))
 
@@ -117,7 +136,8 @@ class NondimensionalProblem:
         host.update(groups)
         return replace(self, host=host)
 
-    def with_tmds(self, tmds: Sequence[NondimTMD]) -> "NondimensionalProblem":
+    def with_tmds(self, tmds: Sequence[TMD]) -> "NondimensionalProblem":
+        """Copy with other TMDs (referred to the same scales)."""
         return replace(self, tmds=tuple(tmds))
 
     def matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -143,7 +163,7 @@ class NondimensionalProblem:
         """Values for :meth:`symbolic_model` parameters (host groups and TMD ratios)."""
         out = dict(self.host)
         for t in self.tmds:
-            out.update(zip(tmd_group_names(t.name), (t.mass_ratio, t.tuning_ratio, t.damping_ratio)))
+            out.update(zip(tmd_group_names(t.name), t.ratios))
         return out
 
 
@@ -176,27 +196,23 @@ def stiffness_entries(family: str, host: Mapping[str, float]) -> tuple[float, fl
 
 
 def nondimensional_matrices(
-    family: str, host: Mapping[str, float], tmds: Sequence[NondimTMD] = ()
+    family: str, host: Mapping[str, float], tmds: Sequence[TMD] = ()
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Numeric (M*, D*, K*) of the host groups plus TMDs (each one DOF, absolute coordinate)."""
+    """Numeric (M*, D*, K*) of the host groups plus TMDs (each one DOF, absolute coordinate).
+
+    The TMDs enter through their ratios (m_R, gamma, zeta_t), whatever scales they refer to."""
     k11, k12, k21, k22 = stiffness_entries(family, host)
     n = 2 + len(tmds)
     M, D, K = np.eye(n), np.zeros((n, n)), np.zeros((n, n))
     K[:2, :2] = [[k11, k12], [k21, k22]]
     D[0, 0], D[1, 1] = host["Dx"], host["Dy"]
     for i, t in enumerate(tmds):
-        j, r = DOFS.index(t.dof), 2 + i
-        M[r, r] = t.mass_ratio
-        for X, c in ((K, t.stiffness()), (D, t.damping())):
-            X[j, j] += c
-            X[r, r] += c
-            X[j, r] -= c
-            X[r, j] -= c
+        stamp_tmd(M, D, K, DOFS.index(t.dof), 2 + i, t.mass_ratio, *tmd_stiffness_damping(t))
     return M, D, K
 
 
 def nondimensional_model(
-    family: str, tmds: Sequence[NondimTMD] = (), nominal: Mapping[str, float] | None = None
+    family: str, tmds: Sequence[TMD] = (), nominal: Mapping[str, float] | None = None
 ) -> SymbolicModel:
     """The friction oscillator (+ TMDs) as a :class:`SymbolicModel` in nondimensional variables.
 
@@ -209,7 +225,7 @@ def nondimensional_model(
     values = {"Kx": 0.55, "Ky": 1.0, "Ks": 0.5, "alpha_deg": 45.0, "mu": 0.0, "Dx": 0.0, "Dy": 0.0, "KN": 0.0}
     values = {k: values[k] for k in host_group_names(family)}
     for t in tmds:
-        values.update(zip(tmd_group_names(t.name), (t.mass_ratio, t.tuning_ratio, t.damping_ratio)))
+        values.update(zip(tmd_group_names(t.name), t.ratios))
     for key, val in (nominal or {}).items():
         if key not in values:
             raise KeyError(f"nondimensional {family} model has no parameter {key!r}")
@@ -223,16 +239,13 @@ def nondimensional_model(
     K[0, 0], K[0, 1], K[1, 0], K[1, 1] = k11, k12, k21, k22
     D[0, 0], D[1, 1] = s["Dx"], s["Dy"]
     for i, t in enumerate(tmds):
-        j, r = DOFS.index(t.dof), 2 + i
         mr, g, z = (s[nm] for nm in tmd_group_names(t.name))
-        M[r, r] = mr
-        for X, c in ((K, mr * g**2), (D, 2.0 * z * g * mr)):
-            X[j, j] += c
-            X[r, r] += c
-            X[j, r] -= c
-            X[r, j] -= c
+        stamp_tmd(M, D, K, DOFS.index(t.dof), 2 + i, mr, mr * g**2, 2.0 * z * g * mr)
+    # Its own family: the parameters are groups, not SI values, so no recipe or drift applies.
     return SymbolicModel(
-        name=f"friction_2dof_{family}_nondim" + (f"+{len(tmds)}tmd" if tmds else ""),
+        family=NONDIMENSIONAL_FAMILY,
+        variant=family,
+        tmd_names=tuple(t.name for t in tmds),
         dof_names=DOFS + tuple(t.name for t in tmds),
         parameter_names=tuple(names),
         nominal=values,
@@ -260,7 +273,7 @@ def nondimensionalise(
     family
         Normal-force model, ``"springs"`` or ``"contact"``.
     tmds
-        SI TMDs on DOF ``"x"`` or ``"y"``.
+        SI TMDs on DOF ``"x"`` or ``"y"`` (referred to the scales: :meth:`ReferenceScales.refer`).
     reference_ky_N_per_m
         k_y defining w0; default the problem's own k_y (then Ky = 1). Give the nominal k_y to keep
         w0 fixed while k_y drifts (Ky = drift factor).
@@ -278,7 +291,7 @@ def nondimensionalise(
     if not (v["m_kg"] > 0 and ky_ref > 0):
         raise ValueError("nondimensionalisation needs m_kg > 0 and a reference ky > 0")
     sc = ReferenceScales(v["m_kg"], ky_ref)
-    w0, dscale = sc.omega0_rad_per_s, sc.damping_N_s_per_m
+    dscale = sc.damping_N_s_per_m
     host = {
         "Kx": v["kx_N_per_m"] / ky_ref,
         "Ky": v["ky_N_per_m"] / ky_ref,
@@ -290,15 +303,16 @@ def nondimensionalise(
     }
     if family == "contact":
         host["KN"] = v["kn_N_per_m"] / ky_ref
-    nd = tuple(NondimTMD(t.name, t.dof, *map(float, tmd_ratios(t.m_kg, t.k_N_per_m, t.d_N_s_per_m, sc.m_kg, w0)))
-               for t in tmds)
-    return NondimensionalProblem(family, sc, host, nd)
+    return NondimensionalProblem(family, sc, host, tuple(sc.refer(t) for t in tmds))
 
 
 def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], list[TMD]]:
-    """Inverse of :func:`nondimensionalise`: SI model values and SI TMDs."""
+    """Inverse of :func:`nondimensionalise`: SI model values and SI TMDs.
+
+    The TMDs are rebuilt from their groups (m_R, gamma, zeta_t) on the scales, so a round trip
+    measures the conversion both ways; they refer to the scales (host mass m, w0 / (2 pi))."""
     sc, h = problem.scales, problem.host
-    ky, dscale, w0 = sc.ky_N_per_m, sc.damping_N_s_per_m, sc.omega0_rad_per_s
+    ky, dscale = sc.ky_N_per_m, sc.damping_N_s_per_m
     values = {
         "m_kg": sc.m_kg,
         "kx_N_per_m": h["Kx"] * ky,
@@ -311,9 +325,7 @@ def dimensionalise(problem: NondimensionalProblem) -> tuple[dict[str, float], li
     }
     if problem.family == "contact":
         values["kn_N_per_m"] = h["KN"] * ky
-    tmds = [TMD(t.name, t.dof, *tmd_si(t.mass_ratio, t.tuning_ratio, t.damping_ratio, sc.m_kg, w0), sc.m_kg, w0 / (2 * math.pi))
-            for t in problem.tmds]
-    return values, tmds
+    return values, [sc.tmd(t.name, t.dof, *t.ratios) for t in problem.tmds]
 
 
 def dimensional_eigenvalues(lam_nondim: np.ndarray, scales: ReferenceScales) -> np.ndarray:

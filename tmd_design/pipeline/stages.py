@@ -15,6 +15,7 @@ from ..calibration import stage as calibration
 from ..certificates import stage as certificates
 from ..claims import stage as claims
 from ..context import OK, Context, Outcome
+from ..design import branches
 from ..design import stage as design
 from ..floquet import stage as floquet
 from ..identify import stage as identification
@@ -72,8 +73,8 @@ STAGES: tuple[Stage, ...] = (
     Stage("studies", "Eigenvalue studies", studies.applies, lambda p: p.studies, studies.run),
     Stage("design", "Robust TMD design", lambda p: p.design is not None, lambda p: p.design, design.run,
           design.advance, design.outcome),
-    Stage("branches", "Calibration branches: the design on each", design.branches_apply, lambda p: p.design,
-          design.run_branches),
+    Stage("branches", "Calibration branches: the design on each", branches.applies, lambda p: p.design,
+          branches.run),
     Stage("certificates", "Stability certificates", certificates.applies, lambda p: p.certificates, certificates.run),
     Stage("time_domain", "Time-domain verification", time_domain.applies, lambda p: p.time_domain,
           time_domain.run, time_domain.advance),

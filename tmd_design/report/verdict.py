@@ -15,23 +15,23 @@ def verdict(summary: dict) -> dict | None:
     cert = (summary.get("certificates") or {}).get("optimised")
     frozen = (cert or {}).get("frozen_time") or {}
     arb = (cert or {}).get("arbitrary_variation") or {}
-    robust = bool(d["verified"] and d["feasible"] and d["worst_case_growth_rate"] < 0
+    robust = bool(d["verified"] and d["feasible"] and d["worst_case_growth_rate_per_s"] < 0
                   and (not cert or frozen.get("certified", False)))
     out = {
         "robustly_stable": robust,
         "objective": d["objective"],
-        "worst_case_growth_rate": d["worst_case_growth_rate"],
+        "worst_case_growth_rate_per_s": d["worst_case_growth_rate_per_s"],
         "worst_case_at": d["worst_case_at"],
         "verified": d["verified"],
         "solver_status": d["solver_status"],
         "tmds": [{k: v[k] for k in ("name", "dof", "mass_ratio", "tuning_ratio", "damping_ratio", "m_kg",
                                     "k_N_per_m", "d_N_s_per_m", "frequency_hz")} for v in d["variables"]],
-        "certified_decay_rate_1_per_s": frozen.get("decay_rate_1_per_s") if frozen.get("certified") else None,
+        "certified_decay_rate_per_s": frozen.get("decay_rate_per_s") if frozen.get("certified") else None,
         "certified_interval_factor": frozen.get("interval_factor"),
         "arbitrary_variation_interval_factor": arb.get("widest_interval_factor"),
-        "arbitrary_variation_decay_rate_1_per_s": arb.get("widest_decay_rate_1_per_s"),
-        "baselines": {k: v["worst_case_growth_rate"] for k, v in d.get("baselines", {}).items()},
-        "other_objectives": {k: {"worst_case_growth_rate": v["worst_case_growth_rate"], "feasible": v["feasible"],
+        "arbitrary_variation_decay_rate_per_s": arb.get("widest_decay_rate_per_s"),
+        "baselines": {k: v["worst_case_growth_rate_per_s"] for k, v in d.get("baselines", {}).items()},
+        "other_objectives": {k: {"worst_case_growth_rate_per_s": v["worst_case_growth_rate_per_s"], "feasible": v["feasible"],
                                  "total_mass_ratio": v["total_mass_ratio"]}
                              for k, v in d.get("objectives", {}).items() if k != d["objective"]},
     }
@@ -66,14 +66,14 @@ def verdict_markdown(v: dict) -> str:
     lines = ["## Verdict", ""]
     lines.append(
         f"The `{v['objective']}` design is {word} over the drift range: verified worst-case growth rate "
-        f"{v['worst_case_growth_rate']:.4g} 1/s (at {at}; drift and TMD tolerance scenarios, dense LAPACK check"
+        f"{v['worst_case_growth_rate_per_s']:.4g} 1/s (at {at}; drift and TMD tolerance scenarios, dense LAPACK check"
         f"{', verified' if v['verified'] else ', NOT verified'}; IPOPT `{v['solver_status']}`)."
     )
-    if v["certified_decay_rate_1_per_s"] is not None:
+    if v["certified_decay_rate_per_s"] is not None:
         a, b = v["certified_interval_factor"]
         lines.append("")
         lines.append(
-            f"Certificate (nominal TMD, frozen time): spectral abscissa <= -{v['certified_decay_rate_1_per_s']:.6g} 1/s "
+            f"Certificate (nominal TMD, frozen time): spectral abscissa <= -{v['certified_decay_rate_per_s']:.6g} 1/s "
             f"for every drift factor r in [{a:g}, {b:g}], not only at samples."
         )
     if v.get("arbitrary_variation_interval_factor"):
@@ -81,7 +81,7 @@ def verdict_markdown(v: dict) -> str:
         lines.append("")
         lines.append(
             f"Arbitrarily fast drift is certified (common Lyapunov function) only within r in [{a:.4f}, {b:.4f}] "
-            f"(decay rate {_f(v['arbitrary_variation_decay_rate_1_per_s'])} 1/s); periodic drift is checked by "
+            f"(decay rate {_f(v['arbitrary_variation_decay_rate_per_s'])} 1/s); periodic drift is checked by "
             "Floquet multipliers and the time-domain scenarios below."
         )
     lines += ["", "| TMD | DOF | mass ratio | m [kg] | k [N/m] | d [N s/m] | frequency [Hz] | tuning ratio | damping ratio |",
@@ -109,7 +109,7 @@ def verdict_markdown(v: dict) -> str:
     for k, o in v["other_objectives"].items():
         lines.append("")
         lines.append(f"`{k}`: total mass ratio {o['total_mass_ratio']:.4f}, verified worst case "
-                     f"{o['worst_case_growth_rate']:.4g} 1/s, {'feasible' if o['feasible'] else 'INFEASIBLE'}.")
+                     f"{o['worst_case_growth_rate_per_s']:.4g} 1/s, {'feasible' if o['feasible'] else 'INFEASIBLE'}.")
     if v.get("time_domain_diverged"):
         rows = []
         for sc, ds in v["time_domain_diverged"].items():

@@ -1,5 +1,8 @@
 """Time-domain verification with CasADi integrators (CVODES): linear models with time-varying
 parameters from expressions of t, the geometric nonlinear 2-DOF model, envelopes and divergence.
+
+Results (:class:`Trajectory`, :class:`Envelope`, :class:`RunResult`, :class:`TimeDomainStudy`) are
+plain frozen data; their summaries, tables and figures are :mod:`tmd_design.report.render.time_domain`.
 """
 
 from .envelope import Envelope, crossing_time, envelope, fit_growth_rate, peaks
@@ -24,13 +27,10 @@ from .scenarios import (
 )
 from .study import (
     NO_TMD,
-    Design,
     design_from_spec,
     run_designs,
-    run_floquet_spec,
     run_spec,
     scenario_from_spec,
-    seed_baselines,
     seed_robustness_study,
     seed_tmd_design,
 )
@@ -38,7 +38,6 @@ from .study import (
 __all__ = [
     "NO_TMD",
     "PRESETS",
-    "Design",
     "Envelope",
     "ExpressionError",
     "GeometricOscillator",
@@ -62,10 +61,8 @@ __all__ = [
     "preset_expression",
     "preset_options",
     "run_designs",
-    "run_floquet_spec",
     "run_spec",
     "scenario_from_spec",
-    "seed_baselines",
     "seed_robustness_scenarios",
     "seed_robustness_study",
     "seed_tmd_design",

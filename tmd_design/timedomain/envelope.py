@@ -22,16 +22,17 @@ import numpy as np
 class Envelope:
     """Peak envelope of an amplitude signal and its windowed exponential fits.
 
-    ``window_growth_rate`` [1/s] is the least-squares slope of log(peak) in each window
-    [``window_start_s``, ``window_end_s``); NaN where a window holds fewer than 3 peaks.
+    ``window_growth_rate_per_s`` is the least-squares slope of log(peak) in each window
+    [``window_start_s``, ``window_end_s``); NaN where a window holds fewer than 3 peaks;
+    ``growth_rate_per_s`` the slope through all peaks.
     """
 
     peak_t_s: np.ndarray
     peak_amplitude: np.ndarray
     window_start_s: np.ndarray
     window_end_s: np.ndarray
-    window_growth_rate: np.ndarray
-    growth_rate: float
+    window_growth_rate_per_s: np.ndarray
+    growth_rate_per_s: float
     amplitude0: float
 
     def at(self, times: np.ndarray | float) -> np.ndarray | float:
@@ -47,8 +48,9 @@ class Envelope:
         return float(self.peak_amplitude[-1] / self.amplitude0) if self.peak_amplitude.size else math.nan
 
     @property
-    def finite_window_rates(self) -> np.ndarray:
-        return self.window_growth_rate[np.isfinite(self.window_growth_rate)]
+    def finite_window_rates_per_s(self) -> np.ndarray:
+        """The window growth rates [1/s] of the windows that hold enough peaks for a fit."""
+        return self.window_growth_rate_per_s[np.isfinite(self.window_growth_rate_per_s)]
 
 
 def peaks(t: np.ndarray, a: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -104,8 +106,8 @@ def envelope(
         peak_amplitude=ap,
         window_start_s=starts,
         window_end_s=ends,
-        window_growth_rate=rates,
-        growth_rate=fit_growth_rate(tp, ap),
+        window_growth_rate_per_s=rates,
+        growth_rate_per_s=fit_growth_rate(tp, ap),
         amplitude0=float(amplitude0 if amplitude0 is not None else (a[0] if a.size else math.nan)),
     )
 

@@ -74,8 +74,9 @@ class Trajectory:
     """Sampled response of one integration.
 
     ``q``, ``v``: (N, n_dof) displacements [m] and velocities [m/s]; ``amplitude`` (N,) is the
-    scaled-state norm ||[q, q'/omega_ref]|| [m], the quantity divergence refers to. ``extra`` holds
-    additional sampled signals (e.g. the parameter histories, the coupling angle ``beta_deg``).
+    scaled-state norm ||[q, q'/omega_ref]|| [m], the quantity divergence refers to, with omega_ref
+    = ``reference_omega_rad_per_s``. ``extra`` holds additional sampled signals (e.g. the parameter
+    histories by SI parameter name, the coupling angle ``beta_deg``).
     """
 
     name: str
@@ -84,7 +85,7 @@ class Trajectory:
     q: np.ndarray
     v: np.ndarray
     amplitude: np.ndarray
-    omega_ref_rad_per_s: float
+    reference_omega_rad_per_s: float
     duration_s: float
     divergence_factor: float
     diverged: bool
@@ -129,7 +130,7 @@ def integrate_second_order(
     q0: np.ndarray,
     v0: np.ndarray,
     duration_s: float,
-    omega_ref_rad_per_s: float,
+    reference_omega_rad_per_s: float,
     options: IntegratorOptions = IntegratorOptions(),
     growth_bound_per_s: float = 0.0,
     signals: Mapping[str, Callable[[ca.SX, ca.SX, ca.SX], ca.SX]] | None = None,
@@ -140,7 +141,7 @@ def integrate_second_order(
     ----------
     accel
         Builds the acceleration SX (n,) from SX q (n,), v (n,), t (scalar, seconds).
-    omega_ref_rad_per_s
+    reference_omega_rad_per_s
         Time scale: the solver runs in tau = omega_ref t with velocities divided by omega_ref.
     growth_bound_per_s
         Upper estimate of the amplitude growth rate, used only to size the chunks.
@@ -149,20 +150,32 @@ def integrate_second_order(
     """
     t_start = time.perf_counter()
     n = len(dof_names)
-    w = float(omega_ref_rad_per_s)
+    w = float(reference_omega_rad_per_s)
     q0 = np.asarray(q0, dtype=float).reshape(n)
     v0 = np.asarray(v0, dtype=float).reshape(n)
     z0 = np.concatenate([q0, v0 / w])
-    a0 = float(np.linalg.norm(z0))
+    t_grid = _output_grid(duration_s, w, options)
+    dae, sig_fns = _scaled_system(n, w, accel, signals)
+    run = _Run(name, tuple(dof_names), w, float(duration_s), options, t_start, sig_fns)
+    if not np.any(z0):
+        zs = np.zeros((len(t_grid), 2 * n))
+        return run.finish(t_grid, zs, False, None, "zero initial state: the response is identically zero")
+    zs, diverged, t_div, message = _march(dae, z0, t_grid, w, options, growth_bound_per_s, duration_s)
+    return run.finish(t_grid[: len(zs)], zs, diverged, t_div, message)
 
+
+def _output_grid(duration_s: float, w: float, options: IntegratorOptions) -> np.ndarray:
+    """Output times [s]: ``output_points`` or ``samples_per_period`` of the time scale w."""
     if options.output_points is not None:
         n_out = int(options.output_points)
     else:
         n_out = int(math.ceil(duration_s * w / (2 * math.pi) * options.samples_per_period)) + 1
-    n_out = max(n_out, 2)
-    t_grid = np.linspace(0.0, duration_s, n_out)
-    dt = t_grid[1] - t_grid[0]
+    return np.linspace(0.0, duration_s, max(n_out, 2))
 
+
+def _scaled_system(n: int, w: float, accel, signals) -> tuple[dict, dict[str, ca.Function]]:
+    """The DAE in tau = w t (time since the chunk start, the chunk's start tau as parameter) for
+    z = [q, q'/w], and the signal functions f(z, t)."""
     z = ca.SX.sym("z", 2 * n)
     s = ca.SX.sym("s")  # tau since chunk start
     tau0 = ca.SX.sym("tau0")
@@ -171,28 +184,25 @@ def integrate_second_order(
     acc = accel(qs, vs, t_sym)
     ode = ca.vertcat(z[n:], acc / w**2)
     dae = {"x": z, "t": s, "p": tau0, "ode": ode}
-
     sig_fns = {}
     for key, fn in (signals or {}).items():
         tt = ca.SX.sym("tt")
         sig_fns[key] = ca.Function(key, [z, tt], [fn(z[:n], z[n:] * w, tt)])
+    return dae, sig_fns
 
-    if a0 == 0.0:
-        zs = np.zeros((n_out, 2 * n))
-        return _finish(name, dof_names, t_grid, zs, w, duration_s, options, False, None,
-                       "zero initial state: the response is identically zero", t_start, sig_fns)
 
-    if growth_bound_per_s > 0:
-        chunk_s = math.log(options.chunk_growth) / growth_bound_per_s
-    else:
-        chunk_s = duration_s
+def _march(dae: dict, z0: np.ndarray, t_grid: np.ndarray, w: float, options: IntegratorOptions,
+           growth_bound_per_s: float, duration_s: float) -> tuple[np.ndarray, bool, float | None, str]:
+    """Integrate chunk by chunk until the end or divergence: (states, diverged, t_div, message)."""
+    n_out = len(t_grid)
+    dt = t_grid[1] - t_grid[0]
+    a0 = float(np.linalg.norm(z0))
+    chunk_s = math.log(options.chunk_growth) / growth_bound_per_s if growth_bound_per_s > 0 else duration_s
     chunk_n = int(min(max(1, round(chunk_s / dt)), options.max_chunk_samples, n_out - 1))
-
     cache: dict[int, ca.Function] = {}
     rows = [z0]
     k = 0  # index of the last computed sample
     limit = options.divergence_factor * a0
-    diverged, t_div, message = False, None, "completed"
     while k < n_out - 1:
         m = min(chunk_n, n_out - 1 - k)
         if m not in cache:
@@ -200,55 +210,62 @@ def integrate_second_order(
         try:
             res = cache[m](x0=rows[-1], p=t_grid[k] * w)
         except RuntimeError as exc:
-            message = f"integrator failed at t = {t_grid[k]:.6g} s: {str(exc).splitlines()[0][:200]}"
-            break
+            return np.array(rows), False, None, f"integrator failed at t = {t_grid[k]:.6g} s: {str(exc).splitlines()[0][:200]}"
         block = np.array(res["xf"]).T
         norms = np.linalg.norm(block, axis=1)
         over = np.nonzero(~(norms <= limit))[0]  # NaN counts as over
         if over.size:
             j = int(over[0])
             rows.extend(block[: j + 1])
-            a_prev = float(np.linalg.norm(rows[-2]))
-            a_next = float(norms[j])
-            t_prev, t_next = t_grid[k + j], t_grid[k + j + 1]
-            if np.isfinite(a_next) and a_next > a_prev > 0:
-                frac = (math.log(limit) - math.log(a_prev)) / (math.log(a_next) - math.log(a_prev))
-                t_div = float(t_prev + min(max(frac, 0.0), 1.0) * (t_next - t_prev))
-            else:
-                t_div = float(t_next)
-            diverged = True
+            t_div = _crossing(float(np.linalg.norm(rows[-2])), float(norms[j]), limit, t_grid[k + j], t_grid[k + j + 1])
             message = f"diverged: amplitude passed {options.divergence_factor:g} x initial at t = {t_div:.6g} s"
-            k += j + 1
-            break
+            return np.array(rows), True, t_div, message
         rows.extend(block)
         k += m
-    zs = np.array(rows)
-    return _finish(name, dof_names, t_grid[: len(zs)], zs, w, duration_s, options, diverged, t_div,
-                   message, t_start, sig_fns)
+    return np.array(rows), False, None, "completed"
 
 
-def _finish(name, dof_names, t, zs, w, duration_s, options, diverged, t_div, message, t_start, sig_fns):
-    n = len(dof_names)
-    extra = {}
-    for key, f in sig_fns.items():
-        extra[key] = np.array(f.map(len(t))(zs.T, t.reshape(1, -1))).ravel()
-    return Trajectory(
-        name=name,
-        dof_names=tuple(dof_names),
-        t_s=t,
-        q=zs[:, :n].copy(),
-        v=zs[:, n:] * w,
-        amplitude=np.linalg.norm(zs, axis=1),
-        omega_ref_rad_per_s=w,
-        duration_s=float(duration_s),
-        divergence_factor=float(options.divergence_factor),
-        diverged=diverged,
-        divergence_time_s=t_div,
-        message=message,
-        wall_time_s=time.perf_counter() - t_start,
-        method=options.method,
-        extra=extra,
-    )
+def _crossing(a_prev: float, a_next: float, limit: float, t_prev: float, t_next: float) -> float:
+    """When the amplitude passed ``limit`` between two samples (log-linear), the later sample if
+    it is not finite or not growing."""
+    if np.isfinite(a_next) and a_next > a_prev > 0:
+        frac = (math.log(limit) - math.log(a_prev)) / (math.log(a_next) - math.log(a_prev))
+        return float(t_prev + min(max(frac, 0.0), 1.0) * (t_next - t_prev))
+    return float(t_next)
+
+
+@dataclass(frozen=True)
+class _Run:
+    """What :meth:`finish` needs besides the states to build the :class:`Trajectory`."""
+
+    name: str
+    dof_names: tuple[str, ...]
+    w: float
+    duration_s: float
+    options: IntegratorOptions
+    t_start: float
+    sig_fns: Mapping[str, ca.Function]
+
+    def finish(self, t: np.ndarray, zs: np.ndarray, diverged: bool, t_div: float | None, message: str) -> Trajectory:
+        n = len(self.dof_names)
+        extra = {key: np.array(f.map(len(t))(zs.T, t.reshape(1, -1))).ravel() for key, f in self.sig_fns.items()}
+        return Trajectory(
+            name=self.name,
+            dof_names=self.dof_names,
+            t_s=t,
+            q=zs[:, :n].copy(),
+            v=zs[:, n:] * self.w,
+            amplitude=np.linalg.norm(zs, axis=1),
+            reference_omega_rad_per_s=self.w,
+            duration_s=self.duration_s,
+            divergence_factor=float(self.options.divergence_factor),
+            diverged=diverged,
+            divergence_time_s=t_div,
+            message=message,
+            wall_time_s=time.perf_counter() - self.t_start,
+            method=self.options.method,
+            extra=extra,
+        )
 
 
 def parameter_expressions(
@@ -261,8 +278,9 @@ def parameter_expressions(
     base = model.parameter_vector(values)
     entries: list = [float(x) for x in base]
     for var in variations:
-        i = model.index(var.parameter)
-        entries[i] = var.sx(t, entries[i])
+        drift = var.drift(model.drift_target)
+        i = model.index(drift.parameter)
+        entries[i] = drift.value(var.sx(t), entries[i])
     return ca.vertcat(*entries)
 
 
@@ -343,10 +361,10 @@ def simulate(
             return ca.mtimes(ca.DM(Minv), rhs)
         return ca.solve(M, rhs)
 
-    signals = {
-        f"{var.parameter}": (lambda q, v, t, var=var: parameter_expressions(model, t, vals, (var,))[model.index(var.parameter)])
-        for var in scenario.variations
-    }
+    signals = {}  # the varied parameters' SI histories, by SI name (ky_drift resolved)
+    for var in scenario.variations:
+        key = var.drift(model.drift_target).parameter
+        signals[key] = _history_signal(model, vals, var, key)
     A0 = model.state_matrices(parameter_history(model, [0.0], vals, scenario.variations))[0]
     w = time_scale(A0)  # from the system at t = 0
     traj = integrate_second_order(
@@ -354,3 +372,9 @@ def simulate(
         options, bound, signals,
     )
     return traj, t_abs, sig
+
+
+def _history_signal(model: SymbolicModel, values: Mapping[str, float], var: ParameterVariation, parameter: str):
+    """The signal f(q, v, t) recording the SI value of the varied ``parameter``."""
+    i = model.index(parameter)
+    return lambda q, v, t: parameter_expressions(model, t, values, (var,))[i]

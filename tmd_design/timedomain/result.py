@@ -1,17 +1,20 @@
-"""Frozen results of time-domain runs: one run (scenario x design) and a study of several."""
+"""Frozen results of time-domain runs: one run (scenario x design) and a study of several.
+
+Plain data (numbers, strings, numpy arrays, nested results): they pickle, and the report
+(:mod:`tmd_design.report.render.time_domain`) draws and words them without recomputing anything.
+"""
 
 from __future__ import annotations
 
-import pathlib
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
+from ..floquet.result import FloquetResult
 from .envelope import Envelope, envelope
 from .integrate import Trajectory
-from ..jsonsafe import json_float as _f
 
 
 @dataclass(frozen=True)
@@ -19,19 +22,23 @@ class RunResult:
     """One integrated scenario for one design, with its envelope analysis.
 
     ``envelope`` is the peak envelope of the displacement with the largest peak (``envelope_dof``);
-    ``dof_growth_rates`` the whole-run fitted growth rate [1/s] of every DOF's envelope.
+    ``dof_growth_rates_per_s`` the whole-run fitted growth rate of every DOF's envelope.
     ``t_abscissa_s``/``frozen_abscissa_per_s`` is the frozen-time spectral abscissa along the run.
+    ``anchor_distance_m`` is set for runs of the geometric nonlinear model (its anchor distance L),
+    None for the linear model.
     """
 
+    kind: ClassVar[str] = "time_domain_run"
     scenario: str
     design: str
     trajectory: Trajectory
     envelope: Envelope
     envelope_dof: str
-    dof_growth_rates: Mapping[str, float]
-    t_abscissa_s: np.ndarray
-    frozen_abscissa_per_s: np.ndarray
+    dof_growth_rates_per_s: Mapping[str, float]
+    t_abscissa_s: np.ndarray = field(repr=False)
+    frozen_abscissa_per_s: np.ndarray = field(repr=False)
     description: str = ""
+    anchor_distance_m: float | None = None
 
     @property
     def diverged(self) -> bool:
@@ -42,43 +49,14 @@ class RunResult:
         return self.trajectory.divergence_time_s
 
     @property
+    def geometric(self) -> bool:
+        """True for a run of the geometric nonlinear model."""
+        return self.anchor_distance_m is not None
+
+    @property
     def amplitude_ratio(self) -> np.ndarray:
         """||z(t)|| / ||z(0)|| (scaled-state norm)."""
         return self.trajectory.amplitude / self.trajectory.amplitude0
-
-    def to_summary(self) -> dict:
-        tr, env = self.trajectory, self.envelope
-        ratio = self.amplitude_ratio
-        return {
-            "scenario": self.scenario,
-            "design": self.design,
-            "diverged": bool(tr.diverged),
-            "divergence_time_s": _f(tr.divergence_time_s),
-            "divergence_factor": float(tr.divergence_factor),
-            "completed": tr.completed,
-            "integrated_until_s": float(tr.t_s[-1]),
-            "final_amplitude_ratio": float(ratio[-1]),
-            "peak_amplitude_ratio": float(ratio.max()),
-            "growth_rate_per_s": _f(env.growth_rate),
-            "envelope_dof": self.envelope_dof,
-            "dof_growth_rates_per_s": {k: _f(v) for k, v in self.dof_growth_rates.items()},
-            "window_growth_rates_per_s": [_f(x) for x in env.window_growth_rate],
-            "window_start_s": [float(x) for x in env.window_start_s],
-            "frozen_max_growth_rate_per_s": float(np.max(self.frozen_abscissa_per_s)),
-            "frozen_mean_growth_rate_per_s": float(np.mean(self.frozen_abscissa_per_s)),
-            "method": tr.method,
-            "samples": int(tr.t_s.size),
-            "wall_time_s": float(tr.wall_time_s),
-            "message": tr.message,
-        }
-
-    def headline(self) -> str:
-        if self.diverged:
-            return f"diverged at t = {self.divergence_time_s:.3f} s"
-        return (
-            f"bounded over {self.trajectory.t_s[-1]:.3g} s (peak ratio {self.amplitude_ratio.max():.3g}, "
-            f"fitted growth {self.envelope.growth_rate:.3g} 1/s)"
-        )
 
 
 def analyse(
@@ -89,6 +67,7 @@ def analyse(
     frozen_abscissa_per_s: np.ndarray,
     window_s: float | None = None,
     description: str = "",
+    anchor_distance_m: float | None = None,
 ) -> RunResult:
     """Envelope analysis of a trajectory (dominant DOF by peak displacement)."""
     envs = {
@@ -96,35 +75,56 @@ def analyse(
         for i, d in enumerate(trajectory.dof_names)
     }
     dom = max(envs, key=lambda d: float(np.max(np.abs(trajectory.dof(d)))))
-    env = envs[dom]
     return RunResult(
         scenario=scenario,
         design=design,
         trajectory=trajectory,
-        envelope=env,
+        envelope=envs[dom],
         envelope_dof=dom,
-        dof_growth_rates={d: e.growth_rate for d, e in envs.items()},
+        dof_growth_rates_per_s={d: e.growth_rate_per_s for d, e in envs.items()},
         t_abscissa_s=np.asarray(t_abscissa_s),
         frozen_abscissa_per_s=np.asarray(frozen_abscissa_per_s),
         description=description,
+        anchor_distance_m=None if anchor_distance_m is None else float(anchor_distance_m),
     )
-
-
-def _slug(s: str) -> str:
-    return re.sub(r"[^A-Za-z0-9_\-]+", "_", s).strip("_")
 
 
 @dataclass(frozen=True)
 class TimeDomainStudy:
-    """Several runs (scenarios x designs) with findings (statements comparing with the seed)."""
+    """Several runs (scenarios x designs), with the drift checks of the seed's robustness study.
 
+    Parameters
+    ----------
+    name
+        Study name (``time_domain`` for a problem's own runs, ``seed_robustness`` for the automatic
+        drift scenarios).
+    runs
+        Every run, in the order integrated.
+    floquet
+        (design name, Floquet result) of the periodic drift r = 1 + 0.3 sin(2 pi t) for each design
+        checked (the verdict the ``constant_sinusoidal`` time series should agree with).
+    nominal_abscissa_per_s
+        (design name, spectral abscissa of the design at the nominal stiffness) for each design of
+        the robustness study: a design unstable without drift diverges whatever the drift.
+    """
+
+    kind: ClassVar[str] = "time_domain"
     name: str
     runs: tuple[RunResult, ...]
-    findings: tuple[str, ...] = ()
-    extras: Mapping[str, object] = field(default_factory=dict)
+    floquet: tuple[tuple[str, FloquetResult], ...] = ()
+    nominal_abscissa_per_s: tuple[tuple[str, float], ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "runs", tuple(self.runs))
+        object.__setattr__(self, "floquet", tuple((str(d), r) for d, r in self.floquet))
+        object.__setattr__(self, "nominal_abscissa_per_s",
+                           tuple((str(d), float(s)) for d, s in self.nominal_abscissa_per_s))
 
     def scenarios(self) -> list[str]:
         return list(dict.fromkeys(r.scenario for r in self.runs))
+
+    def designs(self) -> list[str]:
+        return list(dict.fromkeys(r.design for r in self.runs))
 
     def run(self, scenario: str, design: str) -> RunResult:
         for r in self.runs:
@@ -132,47 +132,6 @@ class TimeDomainStudy:
                 return r
         raise KeyError(f"no run ({scenario!r}, {design!r}); runs: {[(r.scenario, r.design) for r in self.runs]}")
 
-    def to_summary(self) -> dict:
-        per: dict[str, dict] = {}
-        for r in self.runs:
-            per.setdefault(r.scenario, {})[r.design] = r.to_summary()
-        out: dict = {"name": self.name, "runs": per, "findings": list(self.findings)}
-        for key, val in self.extras.items():
-            out[key] = val.to_summary() if hasattr(val, "to_summary") else val
-        return out
-
-    def report_markdown(self, fig_dir: pathlib.Path, rel: str) -> str:
-        from . import plots
-
-        fig_dir.mkdir(parents=True, exist_ok=True)
-        lines = [f"### Time-domain study: {self.name}", ""]
-        for sc in self.scenarios():
-            runs = [r for r in self.runs if r.scenario == sc]
-            lines += [f"#### Scenario `{sc}`", ""]
-            if runs[0].description:
-                lines += [runs[0].description, ""]
-            lines += ["| design | diverged | divergence time [s] | peak ratio | final ratio | fitted growth [1/s] | frozen max sigma [1/s] |",
-                      "|---|---|---|---|---|---|---|"]
-            for r in runs:
-                s = r.to_summary()
-                dt = "-" if s["divergence_time_s"] is None else f"{s['divergence_time_s']:.3f}"
-                g = "-" if s["growth_rate_per_s"] is None else f"{s['growth_rate_per_s']:.4g}"
-                lines.append(
-                    f"| {r.design} | {'yes' if r.diverged else 'no'} | {dt} | {s['peak_amplitude_ratio']:.3g} | "
-                    f"{s['final_amplitude_ratio']:.3g} | {g} | {s['frozen_max_growth_rate_per_s']:.4g} |"
-                )
-            lines.append("")
-            if len(runs) > 1:
-                name = f"td_{_slug(self.name)}_{_slug(sc)}_compare.png"
-                plots.plot_comparison(runs, fig_dir / name)
-                lines += [f"![{sc}: designs compared]({rel}/{name})", ""]
-            for r in runs:
-                name = f"td_{_slug(self.name)}_{_slug(sc)}_{_slug(r.design)}.png"
-                plots.plot_response(r, fig_dir / name)
-                lines += [f"![{sc}, {r.design}]({rel}/{name})", ""]
-        for key, val in self.extras.items():
-            if hasattr(val, "report_markdown"):
-                lines.append(val.report_markdown(fig_dir, rel))
-        if self.findings:
-            lines += ["**Findings**", ""] + [f"- {f}" for f in self.findings] + [""]
-        return "\n".join(lines)
+    def floquet_of(self, design: str) -> FloquetResult | None:
+        """The Floquet check of ``design``, None if it has none."""
+        return dict(self.floquet).get(design)

@@ -3,7 +3,9 @@
 A :class:`ParameterVariation` makes one model parameter a function of time, either as a factor on
 its nominal value (``kind="factor"``: p(t) = r(t) * p_nominal, the drift convention r on ky) or
 as an absolute value (``kind="absolute"``: p(t) = expression, e.g. the seed's
-ky(t) = 25 + 5 sin(2 pi t) N/m). Expressions are strings parsed by
+ky(t) = 25 + 5 sin(2 pi t) N/m). The parameter is resolved on the model it is applied to by
+:meth:`tmd_design.core.Drift.resolve`, so the virtual name ``ky_drift`` (the factor on the model
+family's drift target) works on every model. Expressions are strings parsed by
 :func:`tmd_design.timedomain.expressions.parse_expression`.
 
 Seed robustness presets (drift factor r(t) on the stiffness ky, 1 Hz, 4 s; the seed text gives
@@ -21,17 +23,15 @@ from __future__ import annotations
 import inspect
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Literal
-
 import casadi as ca
 
+from ..core import DRIFT, Drift
+from ..core.drift import Kind
 from ..spec.presets import PRESET_DURATION_S, PRESETS, preset_expression, preset_options
 from .expressions import parse_expression
 
 __all__ = ["PRESETS", "PRESET_DURATION_S", "ParameterVariation", "Scenario", "preset_expression", "preset_options",
            "seed_robustness_scenarios"]
-
-Kind = Literal["factor", "absolute"]
 
 
 @dataclass(frozen=True)
@@ -41,7 +41,8 @@ class ParameterVariation:
     Parameters
     ----------
     parameter
-        Model parameter name, e.g. ``"ky_N_per_m"``.
+        Model parameter name, e.g. ``"ky_N_per_m"``, or ``"ky_drift"`` (the drift factor on the
+        model's drift target; :class:`tmd_design.core.Drift`).
     expression
         Expression string of ``t`` [s].
     kind
@@ -56,14 +57,19 @@ class ParameterVariation:
     label: str = ""
 
     def __post_init__(self) -> None:
-        if self.kind not in ("factor", "absolute"):
-            raise ValueError(f"kind must be 'factor' or 'absolute', got {self.kind!r}")
+        # Resolving against a placeholder target checks the kind (and that ky_drift is a factor)
+        # with Drift's own messages before any model is at hand.
+        self.drift("drift_target")
         parse_expression(self.expression, ca.SX.sym("t"))  # fail early with the parser's message
 
-    def sx(self, t: ca.SX, nominal: ca.SX | float) -> ca.SX:
-        """The parameter's SI value as an SX expression of ``t``."""
-        e = parse_expression(self.expression, t)
-        return e * nominal if self.kind == "factor" else e
+    def drift(self, drift_target: str) -> Drift:
+        """The drifting SI parameter on a model whose drift target is ``drift_target``."""
+        return Drift.resolve(self.parameter, drift_target, self.kind)
+
+    def sx(self, t: ca.SX) -> ca.SX:
+        """The expression as SX of ``t``: the factor r(t) or the SI value, by ``kind``
+        (:meth:`tmd_design.core.Drift.value` turns it into the parameter's value)."""
+        return parse_expression(self.expression, t)
 
 
 @dataclass(frozen=True)
@@ -98,12 +104,13 @@ class Scenario:
 
 
 def seed_robustness_scenarios(
-    parameter: str = "ky_N_per_m",
+    parameter: str = DRIFT,
     duration_s: float = PRESET_DURATION_S,
     initial_displacement_m: Mapping[str, float] | None = None,
     **options: float,
 ) -> tuple[Scenario, ...]:
-    """The seed's three TMD robustness scenarios as factor variations of ``parameter``.
+    """The seed's three TMD robustness scenarios as factor variations of ``parameter``
+    (default ``ky_drift``: the model's drift target).
 
     ``options`` (e.g. ``frequency_hz``) go to every preset that accepts them.
     """

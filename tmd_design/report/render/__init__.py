@@ -7,13 +7,32 @@ renderer module here (each lists the kinds it renders in ``KINDS``).
 
 from __future__ import annotations
 
+import importlib
 from types import ModuleType
 from typing import Any
 
 from ..figures import Figures
-from . import map2d, studies, sweep
 
-RENDERERS: dict[str, ModuleType] = {kind: module for module in (map2d, studies, sweep) for kind in module.KINDS}
+# TRANSITION (redesign in progress): renderer modules are imported by name while the result types
+# move over one by one; a result type without a renderer falls back to its own methods.
+MODULES = ("map2d", "studies", "sweep", "design", "branches", "certificates", "time_domain", "floquet",
+           "monte_carlo", "nondimensional", "identification", "calibration", "claims")
+
+
+def _load() -> dict[str, ModuleType]:
+    out = {}
+    for name in MODULES:
+        try:
+            module = importlib.import_module(f"{__name__}.{name}")
+        except ModuleNotFoundError as exc:
+            if exc.name != f"{__name__}.{name}":
+                raise
+            continue
+        out.update({kind: module for kind in module.KINDS})
+    return out
+
+
+RENDERERS: dict[str, ModuleType] = _load()
 
 
 def renderer(result: Any) -> ModuleType | None:

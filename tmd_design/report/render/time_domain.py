@@ -1,0 +1,318 @@
+"""Renderer of time-domain runs and studies: per-run summaries, the findings that compare the
+numbers, tables per scenario, response and design-comparison figures, and the Floquet checks of the
+seed's drift scenarios (through the Floquet renderer)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.figure import Figure
+
+from ...jsonsafe import json_float
+from ..figures import STYLE, figure, mark_zero
+from . import floquet as floquet_render
+
+KINDS = ("time_domain", "time_domain_run")
+
+# The seed robustness presets the per-design findings refer to: the progressive ramp (divergence
+# time against the nominal instability) and the periodic drift the Floquet check is exact for.
+NOMINAL_SCENARIO = "progressive"
+FLOQUET_SCENARIO = "constant_sinusoidal"
+
+_MAX_POINTS = 40000  # plotted samples per curve; beyond that, decimate (figures, not data)
+
+
+# --- words -------------------------------------------------------------------------------------
+
+def headline(run) -> str:
+    """One phrase: diverged when, or bounded with peak ratio and fitted growth."""
+    if run.diverged:
+        return f"diverged at t = {run.divergence_time_s:.3f} s"
+    return (
+        f"bounded over {run.trajectory.t_s[-1]:.3g} s (peak ratio {run.amplitude_ratio.max():.3g}, "
+        f"fitted growth {run.envelope.growth_rate_per_s:.3g} 1/s)"
+    )
+
+
+def run_finding(run) -> str:
+    """One sentence per run: the headline and the frozen-time growth rates along it."""
+    return (f"{run.scenario} / {run.design}: {headline(run)}; frozen-time sigma max "
+            f"{np.max(run.frozen_abscissa_per_s):.3g} 1/s, mean {np.mean(run.frozen_abscissa_per_s):.3g} 1/s.")
+
+
+def _find(study, scenario: str, design: str):
+    return next((r for r in study.runs if r.scenario == scenario and r.design == design), None)
+
+
+def _nominal_finding(design: str, sigma0: float, run) -> str:
+    factor = run.trajectory.divergence_factor
+    return (
+        f"{design}: unstable already at the nominal stiffness (sigma = {sigma0:.4g} 1/s), so it diverges "
+        f"without any drift: {factor:g}x is reached after ln(factor)/sigma = "
+        f"{math.log(factor) / sigma0:.3f} s at constant sigma; {run.scenario} run: "
+        + (f"diverged at {run.divergence_time_s:.3f} s." if run.diverged else "did not diverge.")
+        + " The seed attributes the no-TMD failure 'around t = 1 s' to the drift exceeding +-10 %; "
+        "the nominal instability alone explains that time."
+    )
+
+
+def _sine(fr) -> str:
+    f = "" if fr.frequency_hz == 1.0 else f"{fr.frequency_hz:g} "
+    return f"r = {fr.r0:g} + {fr.amplitude:g} sin(2 pi {f}t)"
+
+
+def _floquet_finding(design: str, fr, run) -> str:
+    return (
+        f"{design}, constant sinusoidal {_sine(fr)}: Floquet exponent {fr.exponent_per_s:.4g} 1/s "
+        f"(frozen-time max {fr.frozen_max_per_s:.4g}, mean {fr.frozen_mean_per_s:.4g} 1/s, frozen-unstable "
+        f"{100 * fr.frozen_unstable_fraction:.0f} % of the period); time series "
+        + (f"diverged at {run.divergence_time_s:.3f} s" if run.diverged else
+           f"bounded with fitted growth {run.envelope.growth_rate_per_s:.4g} 1/s")
+        + "."
+    )
+
+
+def findings(study) -> list[str]:
+    """The study's findings: geometric runs, one sentence per linear run, then per design the
+    nominal instability and the Floquet check (seed robustness study)."""
+    out = [f"{r.scenario} (geometric nonlinear, L = {r.anchor_distance_m:g} m): {headline(r)}."
+           for r in study.runs if r.geometric]
+    out += [run_finding(r) for r in study.runs if not r.geometric]
+    nominal = dict(study.nominal_abscissa_per_s)
+    checks = dict(study.floquet)
+    for d in dict.fromkeys([*nominal, *checks]):
+        run = _find(study, NOMINAL_SCENARIO, d)
+        if nominal.get(d, 0.0) > 0 and run is not None:
+            out.append(_nominal_finding(d, nominal[d], run))
+        run = _find(study, FLOQUET_SCENARIO, d)
+        if d in checks and run is not None:
+            out.append(_floquet_finding(d, checks[d], run))
+    return out
+
+
+# --- summary -----------------------------------------------------------------------------------
+
+def run_summary(r) -> dict:
+    """summary.json entry of one run (``runs[scenario][design]``)."""
+    tr, env = r.trajectory, r.envelope
+    ratio = r.amplitude_ratio
+    return {
+        "scenario": r.scenario,
+        "design": r.design,
+        "diverged": bool(tr.diverged),
+        "divergence_time_s": json_float(tr.divergence_time_s),
+        "divergence_factor": float(tr.divergence_factor),
+        "completed": tr.completed,
+        "integrated_until_s": float(tr.t_s[-1]),
+        "final_amplitude_ratio": float(ratio[-1]),
+        "peak_amplitude_ratio": float(ratio.max()),
+        "growth_rate_per_s": json_float(env.growth_rate_per_s),
+        "envelope_dof": r.envelope_dof,
+        "dof_growth_rates_per_s": {k: json_float(v) for k, v in r.dof_growth_rates_per_s.items()},
+        "window_growth_rates_per_s": [json_float(x) for x in env.window_growth_rate_per_s],
+        "window_start_s": [float(x) for x in env.window_start_s],
+        "frozen_max_growth_rate_per_s": float(np.max(r.frozen_abscissa_per_s)),
+        "frozen_mean_growth_rate_per_s": float(np.mean(r.frozen_abscissa_per_s)),
+        "method": tr.method,
+        "samples": int(tr.t_s.size),
+        "wall_time_s": float(tr.wall_time_s),
+        "message": tr.message,
+    }
+
+
+def study_summary(s) -> dict:
+    """summary.json ``time_domain``: runs by scenario and design, findings, ``floquet_<design>``."""
+    per: dict[str, dict] = {}
+    for r in s.runs:
+        per.setdefault(r.scenario, {})[r.design] = run_summary(r)
+    out: dict = {"name": s.name, "runs": per, "findings": findings(s)}
+    for design, fr in s.floquet:
+        out[f"floquet_{design}"] = floquet_render.point_summary(fr)
+    return out
+
+
+def summary(r) -> dict:
+    return run_summary(r) if r.kind == "time_domain_run" else study_summary(r)
+
+
+# --- figures -----------------------------------------------------------------------------------
+
+def _thin(*arrays: np.ndarray) -> list[np.ndarray]:
+    step = max(1, len(arrays[0]) // _MAX_POINTS)
+    return [a[::step] for a in arrays]
+
+
+def _shade_unstable(ax, t: np.ndarray, sigma: np.ndarray, label: str | None = "frozen-time unstable",
+                    color: str = "red") -> None:
+    # growth rates within LAPACK noise of zero (undamped neutral modes) are not shaded
+    unstable = sigma > 1e-9 * max(1.0, float(np.max(np.abs(sigma))))
+    if np.any(unstable):
+        ax.fill_between(t, 0, 1, where=unstable, transform=ax.get_xaxis_transform(), color=color, alpha=0.12,
+                        step="mid", label=label)
+
+
+def _response_axes(run) -> tuple[list, object]:
+    """A new figure: one time axis per DOF, the amplitude and each extra signal (left), the phase
+    portrait (right, full height)."""
+    tr = run.trajectory
+    rows = len(tr.dof_names) + 1 + len(tr.extra)
+    with mpl.rc_context(STYLE):
+        fig = Figure(figsize=(12, 2.4 * rows * 0.75 + 1.5), layout="constrained")
+        gs = fig.add_gridspec(rows, 3)
+        first = fig.add_subplot(gs[0, :2])
+        time_axes = [first] + [fig.add_subplot(gs[i, :2], sharex=first) for i in range(1, rows)]
+        return time_axes, fig.add_subplot(gs[:, 2])
+
+
+def draw_amplitude(run, ax=None):
+    """Amplitude ratio ||z|| / ||z(0)|| on a log axis with the envelope peaks; returns the figure."""
+    if ax is None:
+        fig, ax = figure(size=(8, 3))
+    tr, env = run.trajectory, run.envelope
+    tt, aa = _thin(tr.t_s, run.amplitude_ratio)
+    ax.semilogy(tt, aa, lw=0.6, label="||z|| / ||z(0)||")
+    if env.peak_t_s.size:
+        ax.semilogy(env.peak_t_s, env.peak_amplitude / env.amplitude0, "k.", ms=1.5,
+                    label=f"peaks of |{run.envelope_dof}| / ||z(0)||")
+    if tr.diverged:
+        ax.axhline(tr.divergence_factor, color="r", ls=":", lw=0.8, label=f"divergence {tr.divergence_factor:g}x")
+    ax.set_ylabel("amplitude ratio [-]")
+    ax.legend(fontsize=7, loc="upper left")
+    return ax.figure
+
+
+def draw_phase_portrait(run, ax=None):
+    """y against x (or the first two DOFs); returns the figure."""
+    if ax is None:
+        fig, ax = figure(size=(4.5, 4.5))
+    tr = run.trajectory
+    if "x" in tr.dof_names and "y" in tr.dof_names:
+        ix, iy = tr.dof_names.index("x"), tr.dof_names.index("y")
+    else:
+        ix, iy = 0, min(1, len(tr.dof_names) - 1)
+    xx, yy = _thin(tr.q[:, ix], tr.q[:, iy])
+    ax.plot(xx, yy, lw=0.4)
+    ax.set_xlabel(f"{tr.dof_names[ix]} [m]")
+    ax.set_ylabel(f"{tr.dof_names[iy]} [m]")
+    ax.set_title("phase portrait")
+    ax.set_aspect("equal", adjustable="datalim")
+    return ax.figure
+
+
+def draw_response(run, axes=None):
+    """Every DOF against time, the amplitude on a log axis, the extra signals (parameter histories,
+    coupling angle) and the phase portrait.
+
+    ``axes``: (time axes, one per DOF + amplitude + extra signal, phase-portrait axis); None draws
+    on a new figure. Returns the figure.
+    """
+    time_axes, ax_portrait = _response_axes(run) if axes is None else axes
+    tr = run.trajectory
+    n = len(tr.dof_names)
+    for i, d in enumerate(tr.dof_names):
+        ax = time_axes[i]
+        tt, qq = _thin(tr.t_s, tr.q[:, i])
+        ax.plot(tt, qq, lw=0.6)
+        ax.set_ylabel(f"{d} [m]")
+        ax.axhline(0, color="k", lw=0.4)
+        if tr.diverged:
+            ax.axvline(tr.divergence_time_s, color="r", ls="--", lw=0.8)
+    draw_amplitude(run, time_axes[n])
+    for ax, key in zip(time_axes[n + 1:], tr.extra):
+        tt, ee = _thin(tr.t_s, tr.extra[key])
+        ax.plot(tt, ee, lw=0.6, color="C2")
+        unit = "deg" if key.endswith("_deg") else ("N/m" if "N_per_m" in key else "SI")
+        ax.set_ylabel(f"{key} [{unit}]")
+    time_axes[-1].set_xlabel("t [s]")
+    draw_phase_portrait(run, ax_portrait)
+    fig = ax_portrait.figure
+    fig.suptitle(f"{run.scenario} / {run.design}: {headline(run)}", fontsize=10)
+    return fig
+
+
+def draw_comparison(study, scenario: str, axes=None):
+    """The designs of one scenario on the same axes: amplitude ratio (log) and the frozen-time
+    spectral abscissa with its unstable stretches shaded; ``axes`` (top, bottom). Returns the figure."""
+    if axes is None:
+        fig, (ax1, ax2) = figure(2, 1, size=(9, 6.5), sharex=True)
+    else:
+        ax1, ax2 = axes
+    runs = [r for r in study.runs if r.scenario == scenario]
+    for k, r in enumerate(runs):
+        tt, aa = _thin(r.trajectory.t_s, r.amplitude_ratio)
+        lab = r.design + (f" (diverged at {r.divergence_time_s:.2f} s)" if r.diverged else "")
+        ax1.semilogy(tt, aa, lw=0.7, color=f"C{k}", label=lab)
+        ax2.plot(r.t_abscissa_s, r.frozen_abscissa_per_s, lw=1.0, color=f"C{k}", label=r.design)
+        if r.diverged:
+            ax1.axvline(r.divergence_time_s, color=f"C{k}", ls="--", lw=0.8)
+    for k, r in enumerate(runs):
+        _shade_unstable(ax2, r.t_abscissa_s, r.frozen_abscissa_per_s, f"frozen-unstable ({r.design})", f"C{k}")
+    fac = runs[0].trajectory.divergence_factor
+    ax1.axhline(fac, color="r", ls=":", lw=0.8, label=f"divergence threshold {fac:g}x")
+    ax1.set_ylabel("||z|| / ||z(0)|| [-]")
+    ax1.legend(fontsize=8)
+    mark_zero(ax2, "sigma = 0")
+    ax2.set_ylabel("frozen-time spectral abscissa [1/s]")
+    ax2.set_xlabel("t [s]")
+    ax2.legend(fontsize=8)
+    ax1.set_title(f"scenario {scenario}: designs compared")
+    return ax1.figure
+
+
+# --- markdown ----------------------------------------------------------------------------------
+
+def _slug(s: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_\-]+", "_", s).strip("_")
+
+
+TABLE_HEAD = ["| design | diverged | divergence time [s] | peak ratio | final ratio | fitted growth [1/s] | "
+              "frozen max sigma [1/s] |", "|---|---|---|---|---|---|---|"]
+
+
+def _row(r) -> str:
+    s = run_summary(r)
+    dt = "-" if s["divergence_time_s"] is None else f"{s['divergence_time_s']:.3f}"
+    g = "-" if s["growth_rate_per_s"] is None else f"{s['growth_rate_per_s']:.4g}"
+    return (f"| {r.design} | {'yes' if r.diverged else 'no'} | {dt} | {s['peak_amplitude_ratio']:.3g} | "
+            f"{s['final_amplitude_ratio']:.3g} | {g} | {s['frozen_max_growth_rate_per_s']:.4g} |")
+
+
+def _scenario_markdown(study, scenario: str, figures) -> list[str]:
+    runs = [r for r in study.runs if r.scenario == scenario]
+    stem = f"td_{_slug(study.name)}_{_slug(scenario)}"
+    lines = [f"#### Scenario `{scenario}`", ""]
+    if runs[0].description:
+        lines += [runs[0].description, ""]
+    lines += TABLE_HEAD + [_row(r) for r in runs] + [""]
+    if len(runs) > 1:
+        lines += [figures.add(f"{stem}_compare", draw_comparison(study, scenario), f"{scenario}: designs compared"), ""]
+    for r in runs:
+        lines += [figures.add(f"{stem}_{_slug(r.design)}", draw_response(r), f"{scenario}, {r.design}"), ""]
+    return lines
+
+
+def study_markdown(s, figures) -> str:
+    lines = [f"### Time-domain study: {s.name}", ""]
+    for sc in s.scenarios():
+        lines += _scenario_markdown(s, sc, figures)
+    if s.floquet:
+        lines += ["#### Floquet check of the periodic drift", ""]
+        for design, fr in s.floquet:
+            lines += [f"Design `{design}`:", "", floquet_render.point_markdown(fr)]
+    found = findings(s)
+    if found:
+        lines += ["**Findings**", ""] + [f"- {f}" for f in found] + [""]
+    return "\n".join(lines)
+
+
+def run_markdown(r, figures) -> str:
+    stem = f"td_{_slug(r.scenario)}_{_slug(r.design)}"
+    return "\n".join([f"{r.scenario} / {r.design}: {headline(r)}.", "", *TABLE_HEAD, _row(r), "",
+                      figures.add(stem, draw_response(r), f"{r.scenario}, {r.design}"), ""])
+
+
+def markdown(r, figures) -> str:
+    return run_markdown(r, figures) if r.kind == "time_domain_run" else study_markdown(r, figures)
