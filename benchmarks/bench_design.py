@@ -71,7 +71,7 @@ def shipped_problem(repeats: int) -> dict:
         t_de = 0.0
         for obj in spec.objectives:
             margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if obj == "min_mass" else 0.0)
-            des[obj] = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, obj, margin, b.de_seed, b.de_popsize,
+            des[obj] = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, obj, margin, b.de_random_seed, b.de_popsize,
                              b.de_maxiter, b.de_tol, b.de_atol_per_s)
             t_de += des[obj].time_s
         de_time.append(t_de)

@@ -33,10 +33,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm
 
-from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.core import TMD, tmd_si
+from tmd_design.models import friction_oscillator, with_tmds
+from tmd_design.seed_study.hosts import shipped_host
 from tmd_design.timedomain.integrate import parameter_expressions
 from tmd_design.timedomain.scenarios import ParameterVariation, preset_expression
-from tmd_design.seed_study.hosts import shipped_host
 
 LOW_EDGE = shipped_host("seed_tmd_variant")
 
@@ -46,7 +47,7 @@ EDGE = dict(LOW_EDGE)
 def _tmd_model():
     host = friction_oscillator(EDGE)
     m, k, d = tmd_si(0.05, 1.0, 0.10, 1.0, 2 * math.pi * 260)
-    return with_tmds(host, [TMDAttachment("tmd1", "y", m, k, d)])
+    return with_tmds(host, [TMD("tmd1", "y", m, k, d, 1.0, 260.0)])
 
 
 def problems():

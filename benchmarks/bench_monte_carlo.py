@@ -47,9 +47,9 @@ EDGE = dict(LOW_EDGE)
 
 def setup(samples: int, chunk: int):
     tmd = TMDSpec(mass_ratio=0.05, tuning_ratio=1.0, damping_ratio=0.1, reference_frequency_hz=260.0)
-    space = attach(friction_oscillator(EDGE), [tmd], "ky_N_per_m")
+    space = attach(friction_oscillator(EDGE), [tmd])
     spec = MonteCarloSpec.model_validate({
-        "kind": "monte_carlo", "name": "bench", "samples": samples, "seed": 1, "chunk_size": chunk,
+        "kind": "monte_carlo", "name": "bench", "samples": samples, "random_seed": 1, "chunk_size": chunk,
         "parameters": [
             {"parameter": "ky_drift", "distribution": "uniform", "low": 0.9, "high": 1.1},
             {"parameter": "mu", "distribution": "normal", "mean": 0.1588, "std": 0.01},
@@ -116,8 +116,8 @@ def main() -> None:
         d = r.designs[0]
         if reference is None:
             reference = d
-        identical = bool(np.array_equal(d.spectral_abscissa, reference.spectral_abscissa)
-                         and np.array_equal(first.designs[0].spectral_abscissa, reference.spectral_abscissa))
+        identical = bool(np.array_equal(d.spectral_abscissa_per_s, reference.spectral_abscissa_per_s)
+                         and np.array_equal(first.designs[0].spectral_abscissa_per_s, reference.spectral_abscissa_per_s))
         med = statistics.median(times)
         rows.append({"executor": label, "workers": r.run["executor"]["workers"], "median_s": med,
                      "spread_s": [min(times), max(times)], "times_s": times, "startup_and_first_run_s": startup,

@@ -32,7 +32,7 @@ from tmd_design.stability import spectral_abscissa
 
 def tmd_space():
     tmd = TMDSpec(mass_ratio=0.05, tuning_ratio=1.0, damping_ratio=0.1, reference_frequency_hz=260.0)
-    return attach(friction_oscillator(CALIBRATED), [tmd], "ky_N_per_m")
+    return attach(friction_oscillator(CALIBRATED), [tmd])
 
 
 def cases():

@@ -281,7 +281,8 @@ def test_drift_named_or_given_as_drift():
     for p in ("ky_drift", Drift(KY)):
         fam = drift_family(model, p, {}, W_REF)
         assert fam.parameter == KY and fam.drift == Drift(KY)
-        np.testing.assert_array_equal(fam.state_matrices(np.array([0.8, 1.2])), by_name.state_matrices(np.array([0.8, 1.2])))
+        r = np.array([0.8, 1.2])
+        np.testing.assert_array_equal(fam.state_matrices(r), by_name.state_matrices(r))
     assert certify_interval(model, "ky_drift", (0.7, 1.1), {}, W_REF).parameter == KY
     with pytest.raises(ValueError, match="factor"):
         drift_family(model, Drift(KY, "absolute"), {}, W_REF)

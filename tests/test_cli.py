@@ -75,7 +75,7 @@ def test_a_run_failing_midway_keeps_the_old_report(tmp_path, monkeypatch):
     def broken(*args, **kwargs):
         raise RuntimeError("disk full")
 
-    monkeypatch.setattr(write_mod, "markdown", broken)
+    monkeypatch.setattr(write_mod, "document", broken)
     with pytest.raises(RuntimeError):
         main([str(SEED), "--out", str(out), "--quiet"])
     assert (out / "seed_2dof_baseline" / "summary.json").read_bytes() == before

@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from tmd_design.floquet import FloquetSolver, floquet, floquet_map
+from tmd_design.floquet import FloquetSolver, FloquetStudies, floquet, floquet_map
 from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions
-from tmd_design.stability import spectral_abscissa
+from tmd_design.report.render import floquet as render
 from tmd_design.seed_study.hosts import shipped_host
+from tmd_design.stability import spectral_abscissa
 
 LOW_EDGE = shipped_host("seed_tmd_variant")
 
@@ -85,7 +87,7 @@ def test_map_shapes_and_frozen_independent_of_frequency():
         assert np.allclose(fm.frozen_max_per_s[:, j], ref, rtol=1e-12)  # every frequency row
     # a = 0 column: exponent = 12.8 at every frequency
     assert np.allclose(fm.exponent_per_s[:, 0], 12.8, rtol=1e-5)
-    s = fm.to_summary()
+    s = render.summary(fm)
     assert 0 <= s["frozen_mean_misclassified_fraction"] <= 1
 
 
@@ -113,3 +115,53 @@ def test_strongly_decaying_monodromy_keeps_its_accuracy():
     r = FloquetSolver(host, "ky_N_per_m", "factor", {}, 1e-9).solve(1.0, 0.0, 0.2)
     assert exact < -30
     assert r.exponent_per_s == pytest.approx(exact, rel=1e-6)
+
+
+def test_ky_drift_resolves_to_the_factor_on_ky():
+    """The drift name ky_drift is the factor on the model's drift target (core.Drift), here k_y."""
+    m = friction_oscillator({"mu": 0.5})
+    a = floquet(m, "ky_drift", 1.25, 0.25, 1.0)
+    b = floquet(m, "ky_N_per_m", 1.25, 0.25, 1.0, kind="factor")
+    assert a.exponent_per_s == b.exponent_per_s
+    assert a.drift == b.drift and a.parameter == "ky_N_per_m" and a.drift.kind == "factor"
+    with pytest.raises(ValueError, match="factor"):
+        FloquetSolver(m, "ky_drift", "absolute")
+    with pytest.raises(KeyError):
+        FloquetSolver(m, "bogus_N_per_m")
+
+
+@pytest.fixture(scope="module")
+def studies():
+    m = friction_oscillator({"mu": 0.5})
+    point = floquet(m, "ky_N_per_m", 25.0, 5.0, 1.0, kind="absolute")
+    fmap = floquet_map(m, "ky_N_per_m", 25.0, [0.0, 4.0, 8.0], [0.5, 1.0, 1.5], "absolute",
+                       options=RunOptions(quiet=True), label="seed ky")
+    return FloquetStudies((("seed_ky", "no_tmd", point, fmap), ("only_point", "no_tmd", point, None)))
+
+
+def test_results_pickle(studies):
+    import pickle
+
+    back = pickle.loads(pickle.dumps(studies))
+    _, _, p, m = back.entries[0]
+    assert p.exponent_per_s == studies.entries[0][2].exponent_per_s and p.drift == studies.entries[0][2].drift
+    assert np.array_equal(m.exponent_per_s, studies.entries[0][3].exponent_per_s)
+    assert render.summary(back) == render.summary(studies)
+
+
+def test_renderer_summary_and_figures(studies, tmp_path):
+    from tmd_design.report.figures import Figures
+
+    s = render.summary(studies)
+    json.dumps(s, allow_nan=False)
+    assert [e["name"] for e in s] == ["seed_ky", "only_point"] and s[1]["map"] is None
+    assert s[0]["point"]["floquet_exponent_per_s"] == pytest.approx(0.138102, abs=1e-4)
+    assert s[0]["point"]["kind"] == "absolute" and s[0]["map"]["parameter"] == "ky_N_per_m"
+    assert np.array(s[0]["map"]["floquet_exponent_per_s"]).shape == (3, 3)
+    figures = Figures(tmp_path / "fig")
+    md = render.markdown(studies, figures)
+    assert figures.names == ["floquet_map_seed_ky.png"]
+    assert (tmp_path / "fig" / "floquet_map_seed_ky.png").stat().st_size > 0
+    assert "(figures/floquet_map_seed_ky.png)" in md and "### Floquet `seed_ky` (design: no_tmd)" in md
+    assert "ky_N_per_m(t) = 25 + 5 sin(2 pi 1 t)" in md
+    assert render.draw_map(studies.entries[0][3]).axes

@@ -3,14 +3,8 @@
 import numpy as np
 import pytest
 
-from tmd_design.models import (
-    TMDAttachment,
-    friction_oscillator,
-    matrix_model,
-    tmd_ratios,
-    tmd_si,
-    with_tmds,
-)
+from tmd_design.core import TMD, Design, DesignCatalogue, Drift, tmd_ratios, tmd_si
+from tmd_design.models import friction_oscillator, matrix_model, with_tmds
 from tmd_design.stability import spectral_abscissa
 
 
@@ -50,8 +44,8 @@ def test_contact_model_puts_kn_on_the_normal_diagonal_and_friction_row():
 
 def test_tmd_of_vanishing_mass_leaves_the_host_spectrum():
     host = friction_oscillator({"mu": 0.5, "dx_N_s_per_m": 0.1, "dy_N_s_per_m": 0.1})
-    m, k, d = tmd_si(1e-9, 1.0, 0.1, 1.0, 4.5)
-    both = with_tmds(host, [TMDAttachment("tmd1", "y", m, k, d)])
+    tmd = TMD.from_ratios("tmd1", "y", 1e-9, 1.0, 0.1, 1.0, 4.5 / (2 * np.pi))
+    both = with_tmds(host, [tmd])
     host_ev = np.sort_complex(np.linalg.eigvals(host.state_matrices(host.parameter_vector())[0]))
     ev = np.linalg.eigvals(both.state_matrices(both.parameter_vector())[0])
     # The host's four eigenvalues survive to O(mass ratio); the TMD adds its own pair.
@@ -69,7 +63,7 @@ def test_tmd_ratios_round_trip_and_den_hartog_form():
 
 def test_tmd_couples_to_its_host_dof_only():
     host = friction_oscillator()
-    both = with_tmds(host, [TMDAttachment("a", "y", 0.1, 3.0, 0.2)])
+    both = with_tmds(host, [TMD("a", "y", 0.1, 3.0, 0.2, 1.0, 1.0)])
     M, D, K = both.evaluate()
     assert both.dof_names == ("x", "y", "a")
     np.testing.assert_allclose(K[1:, 1:], [[25 + 3.0, -3.0], [-3.0, 3.0]])
@@ -99,3 +93,37 @@ def test_batched_state_matrices_equal_one_by_one():
 def test_unknown_parameter_names_the_known_ones():
     with pytest.raises(KeyError, match="kx_N_per_m"):
         friction_oscillator().index("kx")
+
+
+def test_tmd_ratios_of_the_tmd_type_round_trip():
+    # m = 0.05 * 2 kg, omega = 0.95 * 2 pi 260 rad/s, d = 2 * 0.1 * m * omega (module docstring).
+    t = TMD.from_ratios("t", "y", 0.05, 0.95, 0.1, 2.0, 260.0)
+    w = 0.95 * 2 * np.pi * 260.0
+    assert t.si == pytest.approx((0.1, 0.1 * w**2, 2 * 0.1 * 0.1 * w), rel=1e-15)
+    np.testing.assert_allclose(t.ratios, (0.05, 0.95, 0.1), rtol=1e-14)
+    assert t.frequency_hz == pytest.approx(0.95 * 260.0, rel=1e-14)
+    assert t.with_ratios(damping_ratio=0.2).ratios == pytest.approx((0.05, 0.95, 0.2), rel=1e-14)
+
+
+def test_model_family_is_a_field_and_fixes_the_drift_target():
+    f = friction_oscillator({"kn_N_per_m": 1.0}, "contact")
+    M, D, K = f.evaluate()
+    m = matrix_model(M, D, K, np.zeros((2, 2)))
+    assert (f.family, f.variant, f.drift_target) == ("friction_2dof", "contact", "ky_N_per_m")
+    assert (m.family, m.drift_target) == ("matrix", "stiffness_scale")
+    both = with_tmds(f, [TMD("a", "y", 0.1, 3.0, 0.2, 1.0, 1.0)])
+    assert both.family == "friction_2dof" and both.tmd_names == ("a",) and both.host_dof_names == ("x", "y")
+    assert Drift.resolve("ky_drift", m.drift_target) == Drift("stiffness_scale", "factor")
+    assert Drift.resolve("mu", m.drift_target, "absolute").value(0.3, 9.0) == 0.3
+
+
+def test_design_catalogue_knows_declared_names_and_suggests_near_misses():
+    cat = DesignCatalogue(("no_tmd", "optimised", "seed_tmd"))
+    cat = cat.with_designs([Design("seed_tmd", (TMD("t", "y", 0.1, 3.0, 0.2, 1.0, 1.0),))])
+    assert list(cat) == ["no_tmd", "seed_tmd"] and cat.get("no_tmd").tmds == ()
+    with pytest.raises(KeyError, match="declared but was not produced"):
+        cat.get("optimised")
+    with pytest.raises(KeyError, match="did you mean 'optimised'"):
+        cat.get("optimized")
+    with pytest.raises(KeyError, match="not declared"):
+        cat.with_designs([Design("other")])

@@ -41,8 +41,8 @@ def mc(**kw) -> MonteCarloSpec:
     return MonteCarloSpec.model_validate({"kind": "monte_carlo", "name": "t", **kw})
 
 
-def ky_window_spec(samples: int, seed: int = 1) -> MonteCarloSpec:
-    return mc(samples=samples, random_seed=seed, set={"mu": 0.5},
+def ky_window_spec(samples: int, random_seed: int = 1) -> MonteCarloSpec:
+    return mc(samples=samples, random_seed=random_seed, set={"mu": 0.5},
               parameters=[{"parameter": "ky_N_per_m", "distribution": "uniform", "low": 0.0, "high": 30.0}])
 
 
@@ -73,7 +73,7 @@ def test_exact_probability_of_the_ky_window(seed_space):
 def test_interval_shrinks_like_one_over_sqrt_n(seed_space):
     widths = {}
     for n in (2000, 8000, 32000):
-        d = run_monte_carlo(seed_space, ky_window_spec(n, seed=3), QUIET).designs[0]
+        d = run_monte_carlo(seed_space, ky_window_spec(n, random_seed=3), QUIET).designs[0]
         widths[n] = d.interval[1] - d.interval[0]
         assert d.interval[0] < P_EXACT < d.interval[1]
     # Wilson width ~ 2 z sqrt(p (1 - p) / N): quadrupling N halves it (p_hat moves a little: 5 %).

@@ -7,15 +7,18 @@ formula for a general angle; LAPACK eigenvalues as the independent numeric metho
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 
-from tmd_design.models import TMDAttachment
+from tmd_design.core import TMD
 from tmd_design.nondim import (
-    NondimTMD,
+    ReferenceScales,
     collapse_check,
     critical_coupling_product,
     nondimensional_matrices,
+    nondimensional_model,
     nondimensionalise,
     pi_groups,
     pi_map,
@@ -28,6 +31,7 @@ from tmd_design.nondim import (
 )
 from tmd_design.models import state_matrix
 from tmd_design.progress import RunOptions
+from tmd_design.report.render import nondimensional as render
 from tmd_design.seed_study.hosts import shipped_host
 
 HIGH_EDGE = shipped_host("brake_moan_260hz")
@@ -35,6 +39,13 @@ HIGH_EDGE = shipped_host("brake_moan_260hz")
 QUIET = RunOptions(quiet=True)
 SEED = dict(m_kg=1.0, kx_N_per_m=11.0, ky_N_per_m=20.0, kc_N_per_m=10.0, alpha_deg=45.0)
 CALIBRATED = dict(HIGH_EDGE)
+# Groups given directly: scales m = 1 kg, w0 = 1 rad/s, so a TMD's ratios are its nondimensional groups.
+UNIT = ReferenceScales(1.0, 1.0)
+
+
+def _tmd_on_calibrated() -> TMD:
+    """An SI TMD on y of the calibrated host (5 % mass, about 260 Hz, 10 % damping)."""
+    return TMD("t", "y", 0.05, 0.05 * 1633.6**2, 16.3, 1.0, 260.0)
 
 
 @pytest.mark.parametrize("alpha", [20.0, 45.0, 70.0])
@@ -80,7 +91,7 @@ def test_eigenvalues_depend_on_coupling_product_only():
     # Derivation behind the missing group: with diagonal M, D and TMDs on single DOFs, det(lambda^2
     # M + lambda D + K) contains K12 and K21 only as K12 K21. Rescale K12 by c and K21 by 1/c.
     host = dict(Kx=0.6, Ky=1.0, Ks=0.5, alpha_deg=35.0, mu=0.4, Dx=0.02, Dy=0.05)
-    tmds = [NondimTMD("a", "y", 0.05, 0.9, 0.1), NondimTMD("b", "x", 0.03, 1.1, 0.05)]
+    tmds = [UNIT.tmd("a", "y", 0.05, 0.9, 0.1), UNIT.tmd("b", "x", 0.03, 1.1, 0.05)]
     M, D, K = nondimensional_matrices("springs", host, tmds)
     lam = np.sort_complex(np.linalg.eigvals(state_matrix(M, D, K)))
     K2 = K.copy()
@@ -100,7 +111,7 @@ def test_seed_groups_do_not_determine_growth_rate_but_complete_set_does():
     # The seed's claim: Pi1, Pi2 (with D_i, m_R, gamma, zeta) govern the instability. Counter-
     # example by construction; the complete set (Pi2, kappa, D/sqrt(K22), m_R, gamma/sqrt(K22),
     # zeta) reproduces sigma/w2 to rounding (1e-12).
-    base = nondimensionalise(CALIBRATED, "springs", [TMDAttachment("t", "y", 0.05, 0.05 * 1633.6**2, 16.3)])
+    base = nondimensionalise(CALIBRATED, "springs", [_tmd_on_calibrated()])
     g = pi_groups(base)
     two = [realise_seed_groups(f, g.pi1, g.pi2, ks, a, kn, g.Dx, g.Dy, g.tmds_seed, base.scales)
            for f, ks, a, kn in _brakes()]
@@ -148,12 +159,36 @@ def test_divergence_boundary_closed_form():
 
 
 def test_collapse_check_small():
-    nd = nondimensionalise(CALIBRATED, "springs", [TMDAttachment("t", "y", 0.05, 0.05 * 1633.6**2, 16.3)])
+    nd = nondimensionalise(CALIBRATED, "springs", [_tmd_on_calibrated()])
     col = collapse_check(nd, 16, 3, QUIET)
     assert not col.claim_holds
+    assert pickle.loads(pickle.dumps(col)).cases[0].two_groups.tolist() == col.cases[0].two_groups.tolist()
     for case in col.cases:
-        s = case.to_summary()
+        s = render.collapse_case_summary(case)
         assert s["two_groups"]["growth_rate_nondim_spread"] > 1e-2
         assert s["two_groups"]["onset_pi1_spread"] > 1e-2
         assert s["canonical"]["growth_rate_w2_spread"] < 1e-12
         assert s["canonical"]["onset_kappa_spread"] < 1e-8
+
+
+def test_tmds_are_core_tmds_with_the_scales_as_references():
+    # One TMD type: the nondimensional groups are the TMD's own ratios to m and w0 / (2 pi).
+    nd = nondimensionalise(CALIBRATED, "springs", [_tmd_on_calibrated()])
+    t = nd.tmds[0]
+    assert isinstance(t, TMD)
+    assert t.host_mass_kg == nd.scales.m_kg
+    assert t.reference_omega_rad_per_s == pytest.approx(nd.omega0_rad_per_s, rel=1e-15)
+    assert (t.m_kg, t.k_N_per_m, t.d_N_s_per_m) == (0.05, 0.05 * 1633.6**2, 16.3)  # SI values kept
+    w_t = np.sqrt(t.k_N_per_m / t.m_kg)
+    assert t.ratios == pytest.approx((0.05 / nd.scales.m_kg, w_t / nd.omega0_rad_per_s, 16.3 / (2 * 0.05 * w_t)),
+                                     rel=1e-14)
+    g = pi_groups(nd)
+    assert g.tmds_canonical[0].tuning_ratio == pytest.approx(t.tuning_ratio / g.frequency_scale, rel=1e-14)
+    # A TMD referred to other scales is refused (its ratios would not be this problem's groups).
+    with pytest.raises(ValueError, match="scales.refer"):
+        nd.with_tmds([_tmd_on_calibrated()])
+    assert nd.with_tmds([nd.scales.refer(_tmd_on_calibrated())]).tmds == nd.tmds
+    # The symbolic nondimensional model is its own family (its parameters are groups, not SI).
+    model = nondimensional_model("springs", [UNIT.tmd("a", "y", 0.05, 0.9, 0.1)])
+    assert model.family == "friction_2dof_nondimensional" and model.variant == "springs"
+    assert model.tmd_names == ("a",) and model.nominal["a_tuning_ratio"] == pytest.approx(0.9, rel=1e-15)

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize
 
-from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.core import TMD, tmd_si
+from tmd_design.models import friction_oscillator, with_tmds
 from tmd_design.nondim import (
-    NondimTMD,
+    ReferenceScales,
     dimensional_eigenvalues,
     dimensionalise,
     nondimensional_model,
@@ -31,8 +32,8 @@ W260 = 2 * np.pi * 260.0
 
 
 def _tmds():
-    return [TMDAttachment("a", "y", 0.05, 0.05 * W260**2, 2 * 0.1 * 0.05 * W260),
-            TMDAttachment("b", "x", 0.02, 0.02 * (0.9 * W260) ** 2, 2 * 0.05 * 0.02 * 0.9 * W260)]
+    return [TMD("a", "y", 0.05, 0.05 * W260**2, 2 * 0.1 * 0.05 * W260, 1.0, 260.0),
+            TMD("b", "x", 0.02, 0.02 * (0.9 * W260) ** 2, 2 * 0.05 * 0.02 * 0.9 * W260, 1.0, 260.0)]
 
 
 CASES = [
@@ -84,7 +85,7 @@ def test_seed_nondimensional_matrices_with_mechanics_sign():
     # K_TMD* = m_R g^2, D_TMD* = 2 zeta g m_R, M* = diag(1, 1, m_R). K12* follows the mechanics
     # (-0.5 Ks + mu KN); the seed's +0.5 Ks would leave K* unsymmetric at mu = 0.
     Kx, Ks, KN, mu, Dx, Dy, mR, g, z = 0.55, 0.5, 0.7, 0.3, 0.02, 0.03, 0.05, 1.01, 0.1
-    model = nondimensional_model("contact", [NondimTMD("t", "y", mR, g, z)])
+    model = nondimensional_model("contact", [ReferenceScales(1.0, 1.0).tmd("t", "y", mR, g, z)])
     vals = dict(Kx=Kx, Ks=Ks, KN=KN, mu=mu, Dx=Dx, Dy=Dy, alpha_deg=45.0)
     M, D, K = model.evaluate(vals)
     expect_K = np.array([[Kx + 0.5 * Ks, -0.5 * Ks + mu * KN, 0.0],
@@ -133,12 +134,12 @@ def test_design_in_nondimensional_variables_inverts_to_si_design():
     x0 = np.array([0.05, 1.0, 0.1])
 
     def f_nd(x):
-        return nd.with_tmds([NondimTMD("t", "y", *x)]).growth_rate()
+        return nd.with_tmds([nd.scales.tmd("t", "y", *x)]).growth_rate()
 
     res_nd = minimize(f_nd, x0, method="Nelder-Mead", options=opts)
-    tmd_nd = dimensionalise(nd.with_tmds([NondimTMD("t", "y", *res_nd.x)]))[1][0]
+    tmd_nd = dimensionalise(nd.with_tmds([nd.scales.tmd("t", "y", *res_nd.x)]))[1][0]
 
-    model = with_tmds(friction_oscillator(si_values), [TMDAttachment("t", "y", 1.0, 1.0, 1.0)])
+    model = with_tmds(friction_oscillator(si_values), [TMD("t", "y", 1.0, 1.0, 1.0, 1.0, 1.0)])
     m0, k0, d0 = tmd_si(*x0, m_host, w0)
     s0 = np.array([m0, np.sqrt(k0 / m0), x0[2]])
 

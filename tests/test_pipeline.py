@@ -64,7 +64,7 @@ def test_unreachable_calibration_exits_nonzero_and_writes_no_calibrated_model(tm
     summary = json.loads((out / "unreachable.failed" / "summary.json").read_text())
     assert summary["status"] == "failed"
     assert summary["calibration"]["status"] == "infeasible"
-    assert summary["studies"] == []  # nothing ran on a model that does not meet its target
+    assert "studies" not in summary  # nothing ran on a model that does not meet its target
     assert "ky_N_per_m" not in json.dumps(summary["calibration"].get("parameters") or {})
 
 

@@ -82,7 +82,7 @@ def test_unknown_sweep_parameter_is_caught_before_running(tmp_path):
     problem, located = load_problem(path)
     from tmd_design.pipeline import run
 
-    with pytest.raises(ProblemError, match=r"p.yaml:12: studies.0.parameter: unknown parameter 'muu'; did you mean 'mu'\?"):
+    with pytest.raises(ProblemError, match=r"p.yaml:12: studies\[0\].parameter: unknown parameter 'muu'; did you mean 'mu'\?"):
         run(problem, located)
 
 

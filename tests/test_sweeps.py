@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+from tmd_design.report.render import sweep as render
 from tmd_design.spec.studies import MapSpec, SweepSpec
 from tmd_design.studies.closed_form import critical_friction
 from tmd_design.studies.map2d import run_map
@@ -63,11 +64,11 @@ def test_strongly_asymmetric_damping_lowers_the_critical_friction(seed_space):
 def test_stable_sweep_reports_no_critical_values(seed_space):
     r = sweep(seed_space, parameter="mu", range=(0.0, 0.3))
     assert r.critical_values == () and r.unstable_intervals == ()
-    assert r.to_summary()["max_growth_rate"] <= r.main.tolerance
+    assert render.summary(r)["max_growth_rate_per_s"] <= r.main.tolerance
 
 
 def test_summary_carries_the_documented_keys(seed_space):
-    s = sweep(seed_space, parameter="mu", range=(0.0, 0.6)).to_summary()
+    s = render.summary(sweep(seed_space, parameter="mu", range=(0.0, 0.6)))
     for key in ("name", "kind", "parameter", "critical_values", "unstable_intervals"):
         assert key in s
 
@@ -83,3 +84,24 @@ def test_map_stable_fraction_matches_the_exact_boundary(seed_space):
     far = np.abs(disc) > 1e-6  # points on the boundary itself are numerically undecidable
     unstable = r.spectral_abscissa > r.tolerance
     assert np.array_equal(unstable[far], (disc < 0)[far])
+
+
+def test_sweep_and_map_results_pickle_and_render(seed_space, tmp_path):
+    # Results are plain data (no CasADi objects); the renderers draw from them alone.
+    import json
+    import pickle
+
+    from tmd_design.report.figures import Figures
+    from tmd_design.report.render import map2d
+
+    r = pickle.loads(pickle.dumps(sweep(seed_space, parameter="mu", range=(0.0, 0.6))))
+    m = pickle.loads(pickle.dumps(run_map(seed_space, MapSpec(
+        kind="map", name="m", x={"parameter": "mu", "range": (0, 0.6), "points": 11},
+        y={"parameter": "ky_N_per_m", "range": (0, 30), "points": 11}))))
+    figs = Figures(tmp_path)
+    text = render.markdown(r, figs) + map2d.markdown(m, figs)
+    assert (tmp_path / "t_root_locus.png").exists() and (tmp_path / "m_map.png").exists()
+    assert "(figures/t_root_locus.png)" in text and "(figures/m_map.png)" in text
+    s = json.loads(json.dumps(render.summary(r), allow_nan=False))
+    assert s["critical_values"] == pytest.approx([0.362], rel=1e-9)  # 181/500, the discriminant root
+    assert map2d.summary(m)["stable_fraction"] == m.stable_fraction

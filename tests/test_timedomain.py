@@ -191,3 +191,86 @@ def test_summary_is_json():
     for key in ("diverged", "divergence_time_s", "final_amplitude_ratio", "peak_amplitude_ratio", "growth_rate_per_s"):
         assert key in s
     assert s["diverged"] is False and s["divergence_time_s"] is None
+
+
+def test_ky_drift_variation_is_the_factor_on_the_drift_target():
+    """ParameterVariation("ky_drift") resolves through core.Drift: the factor on k_y (friction model)."""
+    model = friction_oscillator({"mu": 0.5})
+    a, _, _ = simulate(model, Scenario("d", 5.0, (ParameterVariation("ky_drift", "1 + 0.2*sin(2*pi*t)"),)))
+    b, _, _ = simulate(model, Scenario("k", 5.0, (ParameterVariation("ky_N_per_m", "1 + 0.2*sin(2*pi*t)", "factor"),)))
+    assert np.array_equal(a.q, b.q)
+    assert list(a.extra) == ["ky_N_per_m"]  # the history is recorded under the SI parameter
+    assert np.allclose(a.extra["ky_N_per_m"], 20.0 * (1 + 0.2 * np.sin(2 * np.pi * a.t_s)))
+    with pytest.raises(ValueError, match="factor"):
+        ParameterVariation("ky_drift", "25", "absolute")
+
+
+def test_ky_drift_on_a_matrix_model_scales_the_stiffness():
+    """On a matrix model ky_drift is the factor on stiffness_scale: r = 1.25 equals stiffness_scale = 1.25."""
+    from tmd_design.models import matrix_model
+
+    K = np.array([[16.0, -5.0], [-5.0, 25.0]])
+    model = matrix_model(np.eye(2), 0.01 * np.eye(2), K, np.array([[0.0, 1.0], [0.0, 0.0]]), mu=0.3)
+    a, _, _ = simulate(model, Scenario("d", 5.0, (ParameterVariation("ky_drift", "1.25"),),
+                                       initial_displacement_m={"q1": 1e-3}))
+    b, _, _ = simulate(model, Scenario("s", 5.0, parameters={"stiffness_scale": 1.25},
+                                       initial_displacement_m={"q1": 1e-3}))
+    assert np.allclose(a.q, b.q, rtol=0, atol=1e-12)
+
+
+@pytest.fixture(scope="module")
+def robustness():
+    """The seed robustness study on the seed base model at mu = 0.4 (unstable without drift, ~0.7 Hz)."""
+    from tmd_design.core import Design
+    from tmd_design.progress import RunOptions
+    from tmd_design.timedomain import seed_robustness_study, seed_tmd_design
+
+    host = friction_oscillator({"mu": 0.4})
+    designs = [Design("no_tmd"), seed_tmd_design(host, frequency_hz=0.7)]
+    return seed_robustness_study(host, designs, "ky_drift", RunOptions(quiet=True))
+
+
+def test_results_pickle(robustness):
+    import pickle
+
+    back = pickle.loads(pickle.dumps(robustness))
+    assert back.name == robustness.name and len(back.runs) == len(robustness.runs) == 6
+    for r, s in zip(robustness.runs, back.runs):
+        assert np.array_equal(r.trajectory.q, s.trajectory.q)
+        assert r.envelope.growth_rate_per_s == s.envelope.growth_rate_per_s or math.isnan(r.envelope.growth_rate_per_s)
+    assert [d for d, _ in back.floquet] == ["no_tmd", "seed_tmd"]
+    assert back.floquet_of("seed_tmd").exponent_per_s == robustness.floquet_of("seed_tmd").exponent_per_s
+    assert render.summary(back) == render.summary(robustness)
+
+
+def test_robustness_study_summary_and_findings(robustness):
+    s = render.summary(robustness)
+    json.dumps(s, allow_nan=False)
+    assert set(s["runs"]) == {"constant_sinusoidal", "progressive", "progressive_regressive"}
+    for sc in s["runs"].values():
+        assert set(sc) == {"no_tmd", "seed_tmd"} and all(isinstance(r["diverged"], bool) for r in sc.values())
+    for d in ("no_tmd", "seed_tmd"):
+        fl = s[f"floquet_{d}"]
+        assert fl["parameter"] == "ky_N_per_m" and fl["kind"] == "factor"
+    nominal = dict(robustness.nominal_abscissa_per_s)
+    assert nominal["no_tmd"] == pytest.approx(spectral_abscissa(_A(friction_oscillator({"mu": 0.4}))))
+    found = s["findings"]
+    assert len(found) == 6 + sum(v > 0 for v in nominal.values()) + 2
+    assert found[-1].startswith("seed_tmd, constant sinusoidal r = 1 + 0.3 sin(2 pi t): Floquet exponent")
+    assert "unstable already at the nominal stiffness" in found[6]
+
+
+def test_renderer_writes_its_figures(robustness, tmp_path):
+    from tmd_design.report.figures import Figures
+
+    figures = Figures(tmp_path / "fig")
+    md = render.markdown(robustness, figures)
+    assert not md.lstrip().startswith("## ")
+    assert "#### Floquet check of the periodic drift" in md and "**Findings**" in md
+    assert len(figures.names) == 3 * (1 + 2)  # per scenario: comparison + one response per design
+    for name in figures.names:
+        assert (tmp_path / "fig" / name).stat().st_size > 0
+        assert f"(figures/{name})" in md
+    run = robustness.run("progressive", "no_tmd")
+    json.dumps(render.summary(run), allow_nan=False)
+    assert render.draw_response(run).axes and render.draw_comparison(robustness, "progressive").axes

@@ -151,3 +151,22 @@ def test_floquet_spec():
         FloquetSpec.model_validate({"name": "a"})
     with pytest.raises(ValidationError):
         FloquetSpec.model_validate({"name": "a", "amplitudes": {"range": [0, 0.3]}})
+
+
+def test_spec_ky_drift_variation_runs_on_the_drift_target():
+    """A YAML variation on ky_drift becomes the factor on the model's drift target (core.Drift)."""
+    s = TimeDomainSpec.model_validate(_run(set={"mu": 0.5}, variations=[{"parameter": "ky_drift", "preset": "progressive"}]))
+    tr, _, _ = simulate(friction_oscillator(), scenario_from_spec(s.runs[0]))
+    r = expression_function(preset_expression("progressive"))(tr.t_s)
+    assert np.allclose(tr.extra["ky_N_per_m"], 20.0 * r, rtol=1e-14)
+
+
+def test_geometric_run_needs_the_springs_host():
+    """The geometric nonlinear model exists for the friction_2dof 'springs' variant only (model family field)."""
+    from tmd_design.timedomain import run_spec
+
+    s = TimeDomainSpec.model_validate(_run(model="geometric_nonlinear", set={"mu": 0.5}))
+    with pytest.raises(ValueError, match="springs"):
+        run_spec(s, friction_oscillator(normal_force="contact"))
+    study = run_spec(s, friction_oscillator())
+    assert study.runs[0].geometric and study.runs[0].anchor_distance_m == 1.0

@@ -1,8 +1,9 @@
 """One-parameter drift family of a model, in nondimensional, mass-normalised coordinates.
 
 The drift factor r multiplies one model parameter (a factor :class:`~tmd_design.core.Drift`):
-``parameter = r * base`` with ``base`` its value in ``values`` (or the model's nominal). Everything the certificates compute lives in
-nondimensional time tau = omega_ref t and mass-normalised coordinates q~ = L^T q (M = L L^T):
+``parameter = r * base`` with ``base`` its value in ``values`` (or the model's nominal).
+Everything the certificates compute lives in nondimensional time tau = omega_ref t and
+mass-normalised coordinates q~ = L^T q (M = L L^T):
 
     Kh(r) = L^-1 K(r) L^-T / omega_ref^2,   Dh(r) = L^-1 D(r) L^-T / omega_ref,
     Ah(r) = [[0, I], [-Kh, -Dh]],

@@ -52,7 +52,8 @@ def drift_family(
     """
     values = dict(values or {})
     drift = parameter if isinstance(parameter, Drift) else Drift.resolve(parameter, model.drift_target)
-    w = default_reference_omega(model, values) if reference_omega_rad_per_s is None else float(reference_omega_rad_per_s)
+    w = reference_omega_rad_per_s
+    w = default_reference_omega(model, values) if w is None else float(w)
     return DriftFamily(model=model, drift=drift, values=values, reference_omega_rad_per_s=w)
 
 

@@ -129,7 +129,8 @@ def lyapunov_certificate(
     Raises ValueError unless the state matrix is affine in the drift parameter.
     """
     fam = drift_family(model, parameter, values, reference_omega_rad_per_s)
-    return solve_vertex_lmi(fam, tuple(map(float, interval)), decay_rate_per_s / fam.reference_omega_rad_per_s, settings)
+    beta = decay_rate_per_s / fam.reference_omega_rad_per_s
+    return solve_vertex_lmi(fam, tuple(map(float, interval)), beta, settings)
 
 
 def widest_certified_interval(

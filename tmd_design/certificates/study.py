@@ -31,9 +31,9 @@ def run_certificates(
 ) -> CertificatesResult:
     """Frozen-time certificate (with grid reference and timing) and the LMI certificates.
 
-    ``spec.omega_ref_rad_per_s`` wins over ``reference_omega_rad_per_s`` (the problem's default).
+    ``spec.reference_omega_rad_per_s`` wins over ``reference_omega_rad_per_s`` (the problem's default).
     """
-    w = spec.omega_ref_rad_per_s or reference_omega_rad_per_s
+    w = spec.reference_omega_rad_per_s or reference_omega_rad_per_s
     drift = Drift.resolve(spec.parameter, model.drift_target)
     fam = drift_family(model, drift, values, w)
     status(f"certificates: frozen-time interval {spec.range} of {drift.parameter}", options)
@@ -57,7 +57,7 @@ def run_certificates(
         )
         lmi = widest_certified_interval(
             model, drift, spec.range, values, fam.reference_omega_rad_per_s,
-            spec.lmi.min_decay_rate_1_per_s, settings, options,
+            spec.lmi.min_decay_rate_per_s, settings, options,
         )
     return CertificatesResult(
         frozen=frozen, lmi=lmi, frozen_widest_half_width=widest,

@@ -78,6 +78,7 @@ def distribution_summary(sigma: np.ndarray) -> dict:
     if sigma.size == 0:
         return {}
     qs = np.quantile(sigma, QUANTILES)
-    out = {"mean": float(np.mean(sigma)), "std": float(np.std(sigma)), "min": float(sigma.min()), "max": float(sigma.max())}
+    out = {"mean": float(np.mean(sigma)), "std": float(np.std(sigma)),
+           "min": float(sigma.min()), "max": float(sigma.max())}
     out.update({f"q{round(100 * q):02d}": float(v) for q, v in zip(QUANTILES, qs)})
     return out

@@ -2,8 +2,8 @@
 
 from .maps import collapse_check, design_map, pi_map, slice_growth_rate
 from .pi_groups import (
-    CanonicalTMD,
     PiGroups,
+    canonical_tmd,
     critical_coupling_product,
     divergence_coupling_product,
     pi_groups,
@@ -19,7 +19,6 @@ from .result import CollapseCase, CollapseCheck, DesignMap, MarkedPoint, Nondime
 from .run import round_trip_errors, run_nondimensional
 from .scales import (
     NondimensionalProblem,
-    NondimTMD,
     ReferenceScales,
     dimensional_eigenvalues,
     dimensionalise,
@@ -27,20 +26,20 @@ from .scales import (
     nondimensional_model,
     nondimensionalise,
     stiffness_entries,
+    tmd_stiffness_damping,
 )
 
 __all__ = [
-    "CanonicalTMD",
     "CollapseCase",
     "CollapseCheck",
     "DesignMap",
     "MarkedPoint",
-    "NondimTMD",
     "NondimensionalProblem",
     "NondimensionalResult",
     "PiGroups",
     "PiMap",
     "ReferenceScales",
+    "canonical_tmd",
     "collapse_check",
     "critical_coupling_product",
     "design_map",
@@ -60,6 +59,7 @@ __all__ = [
     "slice_growth_rate",
     "slice_point",
     "stiffness_entries",
+    "tmd_stiffness_damping",
     "undamped_divergence_pi1",
     "undamped_flutter_pi1",
     "undamped_growth_rate",

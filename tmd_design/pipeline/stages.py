@@ -13,7 +13,6 @@ from typing import Any
 
 from ..calibration import stage as calibration
 from ..certificates import stage as certificates
-from ..claims import stage as claims
 from ..context import OK, Context, Outcome
 from ..design import branches
 from ..design import stage as design
@@ -32,6 +31,13 @@ def _keep(ctx: Context, result: Any) -> Context:
 
 def _ok(result: Any) -> Outcome:
     return OK
+
+
+def _claims(spec, ctx: Context):
+    # TRANSITION: imported when run while the seed study moves into its own package.
+    from ..claims import stage
+
+    return stage.run(spec, ctx)
 
 
 @dataclass(frozen=True)
@@ -82,5 +88,6 @@ STAGES: tuple[Stage, ...] = (
     Stage("monte_carlo", "Monte Carlo robustness", monte_carlo.applies, lambda p: p.studies, monte_carlo.run),
     Stage("nondimensional", "Nondimensional form and Pi groups", lambda p: p.nondimensional is not None,
           lambda p: p.nondimensional, nondimensional.run),
-    Stage("claims", "The seed's claims, checked", claims.applies, lambda p: p.claims, claims.run),
+    Stage("claims", "The seed's claims, checked", lambda p: p.claims is not None and p.claims.enabled,
+          lambda p: p.claims, _claims),
 )

@@ -14,7 +14,7 @@ class LMICertificateSpec(Strict):
 
     enabled: bool = True
     solver: Literal["CLARABEL"] = "CLARABEL"  # SCS returned inaccurate statuses on these SDPs
-    min_decay_rate_1_per_s: NonNegative = 0.0  # decay rate the widest interval must be certified with
+    min_decay_rate_per_s: NonNegative = 0.0  # decay rate the widest interval must be certified with
     max_half_width: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.9  # widest [1 - w, 1 + w] searched
     width_tolerance: Annotated[float, Field(gt=0.0, lt=0.5)] = 1e-3
     decay_rate_rtol: Annotated[float, Field(gt=0.0, lt=0.5)] = 1e-3
@@ -32,7 +32,7 @@ class CertificatesSpec(Strict):
     enabled: bool = True
     parameter: ParameterName = "ky_drift"
     range: Range = (0.7, 1.3)
-    omega_ref_rad_per_s: Positive | None = None  # None: the problem's reference frequency
+    reference_omega_rad_per_s: Positive | None = None  # None: the problem's reference frequency
     decay_rate_rtol: Annotated[float, Field(gt=0.0, lt=0.5)] = 1e-7
     grid_points: Annotated[int, Field(ge=0)] = 20001  # LAPACK reference grid; 0 disables it
     frozen_max_half_width: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.9

@@ -36,7 +36,7 @@ class FloquetAxis(Strict):
 
 class FloquetSpec(Strict):
     name: Name
-    parameter: Annotated[str, Field(min_length=1)] = "ky_N_per_m"
+    parameter: Annotated[str, Field(min_length=1)] = "ky_drift"
     kind: Literal["factor", "absolute"] = "factor"
     r0: Finite = 1.0
     set: dict[str, Finite] = {}

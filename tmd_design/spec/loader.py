@@ -29,6 +29,8 @@ RENAMED_KEYS = {
     "collapse_seed": "collapse_random_seed",
     "seed_critical_values": "quoted_critical_values",
     "seed_source": "quoted_source",
+    "omega_ref_rad_per_s": "reference_omega_rad_per_s",
+    "min_decay_rate_1_per_s": "min_decay_rate_per_s",
 }
 
 

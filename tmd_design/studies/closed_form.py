@@ -93,7 +93,7 @@ def closed_form_boundaries(space: ParameterSpace, parameter: str, lo: float, hi:
     interpolated exactly at Chebyshev nodes (degree 6 fit, residual checked) and its real roots
     in the range are kept.
     """
-    if not space.model.name.startswith("friction_2dof") or space.tmds:
+    if space.model.family != "friction_2dof" or space.tmds:
         return None
     if parameter not in space.model.parameter_names or parameter in ("m_kg", "alpha_deg"):
         return None

@@ -36,6 +36,12 @@ class MapResult:
         """Fraction of grid points with spectral abscissa <= the numerical-zero tolerance."""
         return float(np.mean(self.spectral_abscissa <= self.tolerance))
 
+    def plot(self, ax=None):
+        """The heat map with the sigma = 0 contour on a given axis or a new figure; returns the figure."""
+        from ..report.render.map2d import draw_map
+
+        return draw_map(self, ax)
+
     def extreme(self, which: str) -> tuple[float, float, float]:
         """(growth rate [1/s], x, y) of the ``"min"`` or ``"max"`` spectral abscissa of the grid."""
         S = self.spectral_abscissa

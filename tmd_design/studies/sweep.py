@@ -67,6 +67,12 @@ class SweepResult:
     def curves(self) -> tuple[Curve, ...]:
         return (self.main,) + self.overlays
 
+    def plot(self, axes=None):
+        """The root locus (imaginary and real parts) on two given axes or a new figure; returns the figure."""
+        from ..report.render.sweep import draw_root_locus
+
+        return draw_root_locus(self, axes)
+
 
 def _curve(space: ParameterSpace, parameter: str, grid: np.ndarray, overrides: Mapping[str, float], label: str) -> Curve:
     A = space.state_matrices({parameter: grid}, overrides)

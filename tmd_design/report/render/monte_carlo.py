@@ -93,7 +93,7 @@ def draw_influence(r, axes=None):
     design, on two axes (rank correlation, quartile difference); returns the figure."""
     names = [p["parameter"] for p in r.parameters]
     if axes is None:
-        fig, (ax_r, ax_q) = figure(1, 2, size=(8.4, 0.5 * len(names) + 2.2), sharey=True)
+        fig, (ax_r, ax_q) = figure(1, 2, size=(9.6, 0.5 * len(names) + 2.2), sharey=True)
     else:
         ax_r, ax_q = axes
         fig = ax_r.figure
@@ -111,7 +111,7 @@ def draw_influence(r, axes=None):
     for ax in (ax_r, ax_q):
         ax.axvline(0.0, color="k", lw=0.8)
     ax_r.set_xlabel("Spearman ρ with spectral abscissa [-]")
-    ax_q.set_xlabel("P(unstable | top quartile) − P(unstable | bottom quartile) [-]")
+    ax_q.set_xlabel("ΔP(unstable), top − bottom quartile [-]")
     ax_r.legend(loc="best")
     fig.suptitle(f"Influence of the scattered parameters: {r.name}")
     return fig
@@ -133,12 +133,13 @@ def _probability_table(r) -> list[str]:
     conf = f"{100 * r.confidence:g} %"
     lines = [f"| design | P(unstable) | {conf} interval ({INTERVAL_METHODS[r.interval_method]}) | unstable / valid | "
              "nominal σ [1/s] | σ median [1/s] | σ 1 % .. 99 % [1/s] |", "|---|---|---|---|---|---|---|"]
+    nan = float("nan")
     for d in r.designs:
         s = d.distribution_per_s
         lines.append(
             f"| {d.name} | {100 * d.p_unstable:.3g} % | [{100 * d.interval[0]:.3g} %, {100 * d.interval[1]:.3g} %] | "
-            f"{d.n_unstable} / {d.n_valid} | {d.nominal_spectral_abscissa_per_s:.4g} | {s.get('q50', float('nan')):.4g} | "
-            f"{s.get('q01', float('nan')):.4g} .. {s.get('q99', float('nan')):.4g} |"
+            f"{d.n_unstable} / {d.n_valid} | {d.nominal_spectral_abscissa_per_s:.4g} | {s.get('q50', nan):.4g} | "
+            f"{s.get('q01', nan):.4g} .. {s.get('q99', nan):.4g} |"
         )
     return lines + ["", "Unstable means a spectral abscissa above the sample's numerical-zero tolerance "
                         "(10 sqrt(eps) times the spectral radius).", ""]
@@ -163,7 +164,7 @@ def study_markdown(r, figures) -> str:
     infl = figures.add(f"{r.name}_mc_influence", draw_influence(r), f"Monte Carlo influence {r.name}")
     lines = [f"### Monte Carlo `{r.name}`: {r.n_samples} samples, random seed {r.random_seed}", ""]
     if r.description:
-        lines += [r.description, ""]
+        lines += [r.description.strip(), ""]
     lines += _scatter_table(r) + [""] + _probability_table(r) + _influence_tables(r)
     ex = r.run.get("executor", {})
     if ex:
