@@ -103,6 +103,114 @@ def design_entry(r) -> dict:
             "solver_status": r.solver_status, "iterations": r.iterations, "exchange_rounds": r.exchange_rounds}
 
 
+def _repeats(host, spec, designer, objective: str, repeats: int):
+    """Interleaved warm, cold and DE runs: (last warm result, last DE result, timing lists)."""
+    s = designer.setup
+    margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
+    t = {k: [] for k in ("warm", "cold", "cold_call", "build", "sens", "ipopt", "lapack", "de", "reach", "same")}
+    r = de = None
+    for _ in range(repeats):
+        r = design_tmd(host, spec, QUIET, designer=designer)
+        t["warm"].append(r.total_time_s)
+        t["ipopt"].append(r.solver_time_s)
+        t["lapack"].append(r.verification_time_s)
+        t["sens"].append(r.sensitivity_time_s)
+        t0 = time.perf_counter()
+        rc = design_tmd(host, spec, QUIET)
+        t["cold_call"].append(time.perf_counter() - t0)
+        t["cold"].append(rc.setup_time_s + rc.total_time_s)
+        t["build"].append(rc.setup_time_s)
+        t["same"].append(bool(rc.worst_case_growth_rate == r.worst_case_growth_rate and np.array_equal(rc.x, r.x)))
+        de = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin)
+        t["de"].append(de.time_s)
+        final = de.settings["history_best"][-1]
+        tol = 1e-3 if objective == "min_max_growth" else 1e-5
+        hit = [ti for ti, f in zip(de.settings["history_time_s"], de.settings["history_best"]) if abs(f - final) <= tol]
+        t["reach"].append(hit[0] if hit else de.time_s)
+    return r, de, t
+
+
+def _grids(s, objective: str, margin: float, resolutions) -> dict:
+    out = {}
+    for res in resolutions:
+        t0 = time.perf_counter()
+        X, worst = bl.grid_evaluate(s.ev, s.scenarios, res)
+        i = bl.grid_pick(s.ev, X, worst, objective, margin)
+        v = verify_design(s.ev, X[i], s.scenarios, s.axes, s.corners, s.counts, s.dense)
+        out[str(res)] = {
+            "worst_case_growth_rate": v.worst_case_growth_rate, "worst_case_at": v.worst_case_at,
+            "variables": [{"mass_ratio": float(X[i][0]), "tuning_ratio": float(X[i][1]), "damping_ratio": float(X[i][2])}],
+            "time_s": time.perf_counter() - t0, "points": int(X.shape[0]),
+        }
+    return out
+
+
+def _ratios(entry: dict, r, de, spec) -> dict:
+    t_de = entry["differential_evolution"]["time_s_median"]
+    t_reach = entry["differential_evolution"]["time_s_to_reach_final_best_median"]
+    o = entry["optimiser"]
+    best_grid = min(g["worst_case_growth_rate"] for g in entry["grid"].values())
+    feasible_grid = [g["variables"][0]["mass_ratio"] for g in entry["grid"].values()
+                     if g["worst_case_growth_rate"] <= -spec.margin_per_s]
+    return {
+        "headline": "warm_optimiser_time_over_de_time",
+        "warm_optimiser_time_over_de_time": o["warm_time_s_median"] / t_de,
+        "cold_optimiser_time_over_de_time": o["cold_time_s_median"] / t_de,
+        "cold_call_time_over_de_time": o["cold_call_time_s_median"] / t_de,
+        "warm_optimiser_time_over_de_time_to_reach": o["warm_time_s_median"] / t_reach,
+        "cold_optimiser_time_over_de_time_to_reach": o["cold_time_s_median"] / t_reach,
+        "optimiser_minus_de_worst_per_s": r.worst_case_growth_rate - de.worst_case_growth_rate,
+        "optimiser_minus_best_grid_worst_per_s": r.worst_case_growth_rate - best_grid,
+        "optimiser_mass_minus_lightest_verified_feasible_grid_mass": (
+            r.total_mass_ratio - min(feasible_grid) if feasible_grid else None),
+        "optimiser_mass_minus_de_mass": r.total_mass_ratio - sum(v["mass_ratio"] for v in entry["differential_evolution"]["variables"]),
+    }
+
+
+def host_objective(host, objective: str, repeats: int, resolutions) -> tuple[dict, dict]:
+    """The benchmark of one host and objective: designer (warm, cold) against DE and grids."""
+    med = statistics.median
+    spec = DesignSpec(objective=objective, margin_per_s=0.0, baselines={"enabled": False})
+    designer = Designer(host, spec)
+    r, de, t = _repeats(host, spec, designer, objective, repeats)
+    margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
+    entry = {
+        "optimiser": {
+            **design_entry(r),
+            "warm_time_s_median": med(t["warm"]), "warm_time_s_all": t["warm"],
+            "warm_ipopt_time_s_median": med(t["ipopt"]), "warm_lapack_verification_time_s_median": med(t["lapack"]),
+            "sensitivity_report_time_s_median": med(t["sens"]),
+            "cold_time_s_median": med(t["cold"]), "cold_time_s_all": t["cold"], "nlp_build_time_s_median": med(t["build"]),
+            "cold_call_time_s_median": med(t["cold_call"]), "cold_call_time_s_all": t["cold_call"],
+            "cold_result_equals_warm": all(t["same"]), "multistart": r.multistart,
+        },
+        "differential_evolution": {
+            "worst_case_growth_rate": de.worst_case_growth_rate, "worst_case_at": de.worst_case_at,
+            "variables": [{k: v[k] for k in ("mass_ratio", "tuning_ratio", "damping_ratio")} for v in de.variables],
+            "time_s_median": med(t["de"]), "time_s_all": t["de"],
+            "time_s_to_reach_final_best_median": med(t["reach"]),
+            **{k: de.settings[k] for k in ("random_seed", "popsize", "maxiter", "tol", "atol", "nfev", "nit", "polish")},
+        },
+        "grid": _grids(designer.setup, objective, margin, resolutions),
+    }
+    entry["ratios"] = _ratios(entry, r, de, spec)
+    return entry, json.loads(spec.model_dump_json())
+
+
+def _print(host_name: str, objective: str, entry: dict) -> None:
+    o, d, rt = entry["optimiser"], entry["differential_evolution"], entry["ratios"]
+    print(f"{host_name:13s} {objective:15s} warm {o['warm_time_s_median']:.3f} s (IPOPT {o['warm_ipopt_time_s_median']:.3f}, "
+          f"LAPACK {o['warm_lapack_verification_time_s_median']:.3f}) cold {o['cold_time_s_median']:.3f} s "
+          f"call {o['cold_call_time_s_median']:.3f} s worst {o['worst_case_growth_rate']:9.4f} mass {o['total_mass_ratio']:.5f} "
+          f"({o['solver_status']}, verified {o['verified']}) | DE {d['time_s_median']:.3f} s "
+          f"(reach {d['time_s_to_reach_final_best_median']:.3f}) worst {d['worst_case_growth_rate']:9.4f} | warm/DE "
+          f"{rt['warm_optimiser_time_over_de_time']:.3f} cold/DE {rt['cold_optimiser_time_over_de_time']:.3f} "
+          f"call/DE {rt['cold_call_time_over_de_time']:.3f}", flush=True)
+    for res, g in entry["grid"].items():
+        print(f"{'':29s} grid {res:>3s}^3 {g['time_s']:6.2f} s worst {g['worst_case_growth_rate']:9.4f} "
+              f"mass {g['variables'][0]['mass_ratio']:.4f}", flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=5, help="repeats of warm, cold and DE (interleaved)")
@@ -110,98 +218,15 @@ def main() -> None:
     ap.add_argument("--out", default=str(pathlib.Path(__file__).with_name("results_design.json")))
     args = ap.parse_args()
     resolutions = (11, 21) if args.quick else (11, 21, 31)
-    med = statistics.median
     out: dict = {"timed": __doc__, "repeats": args.repeats, "settings": {}, "hosts": {}}
     out["shipped"] = shipped_problem(args.repeats)
     for host_name, nominal in HOSTS.items():
         host = friction_oscillator(nominal)
         out["hosts"][host_name] = {}
         for objective in ("min_max_growth", "min_mass"):
-            spec = DesignSpec(objective=objective, margin_per_s=0.0, baselines={"enabled": False})
-            out["settings"] = json.loads(spec.model_dump_json())
-            designer = Designer(host, spec)
-            s = designer.setup
-            margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
-            warm, cold, cold_call, build, sens, ipopt, lapack, de_times, reach, same = ([] for _ in range(10))
-            r = de = None
-            for _ in range(args.repeats):
-                r = design_tmd(host, spec, QUIET, designer=designer)
-                warm.append(r.total_time_s)
-                ipopt.append(r.solver_time_s)
-                lapack.append(r.verification_time_s)
-                sens.append(r.sensitivity_time_s)
-                t0 = time.perf_counter()
-                rc = design_tmd(host, spec, QUIET)
-                cold_call.append(time.perf_counter() - t0)
-                cold.append(rc.setup_time_s + rc.total_time_s)
-                build.append(rc.setup_time_s)
-                same.append(bool(rc.worst_case_growth_rate == r.worst_case_growth_rate and np.array_equal(rc.x, r.x)))
-                de = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin)
-                de_times.append(de.time_s)
-                final = de.settings["history_best"][-1]
-                tol = 1e-3 if objective == "min_max_growth" else 1e-5
-                hit = [t for t, f in zip(de.settings["history_time_s"], de.settings["history_best"]) if abs(f - final) <= tol]
-                reach.append(hit[0] if hit else de.time_s)
-            entry = {
-                "optimiser": {
-                    **design_entry(r),
-                    "warm_time_s_median": med(warm), "warm_time_s_all": warm,
-                    "warm_ipopt_time_s_median": med(ipopt), "warm_lapack_verification_time_s_median": med(lapack),
-                    "sensitivity_report_time_s_median": med(sens),
-                    "cold_time_s_median": med(cold), "cold_time_s_all": cold, "nlp_build_time_s_median": med(build),
-                    "cold_call_time_s_median": med(cold_call), "cold_call_time_s_all": cold_call,
-                    "cold_result_equals_warm": all(same), "multistart": r.multistart,
-                },
-                "differential_evolution": {
-                    "worst_case_growth_rate": de.worst_case_growth_rate, "worst_case_at": de.worst_case_at,
-                    "variables": [{k: v[k] for k in ("mass_ratio", "tuning_ratio", "damping_ratio")} for v in de.variables],
-                    "time_s_median": med(de_times), "time_s_all": de_times,
-                    "time_s_to_reach_final_best_median": med(reach),
-                    **{k: de.settings[k] for k in ("seed", "popsize", "maxiter", "tol", "atol", "nfev", "nit", "polish")},
-                },
-                "grid": {},
-            }
-            for res in resolutions:
-                t0 = time.perf_counter()
-                X, worst = bl.grid_evaluate(s.ev, s.scenarios, res)
-                i = bl.grid_pick(s.ev, X, worst, objective, margin)
-                v = verify_design(s.ev, X[i], s.scenarios, s.axes, s.corners, s.counts, s.dense)
-                entry["grid"][str(res)] = {
-                    "worst_case_growth_rate": v.worst_case_growth_rate, "worst_case_at": v.worst_case_at,
-                    "variables": [{"mass_ratio": float(X[i][0]), "tuning_ratio": float(X[i][1]), "damping_ratio": float(X[i][2])}],
-                    "time_s": time.perf_counter() - t0, "points": int(X.shape[0]),
-                }
-            t_de = entry["differential_evolution"]["time_s_median"]
-            t_reach = entry["differential_evolution"]["time_s_to_reach_final_best_median"]
-            o = entry["optimiser"]
-            best_grid = min(g["worst_case_growth_rate"] for g in entry["grid"].values())
-            feasible_grid = [g["variables"][0]["mass_ratio"] for g in entry["grid"].values()
-                             if g["worst_case_growth_rate"] <= -spec.margin_per_s]
-            entry["ratios"] = {
-                "headline": "warm_optimiser_time_over_de_time",
-                "warm_optimiser_time_over_de_time": o["warm_time_s_median"] / t_de,
-                "cold_optimiser_time_over_de_time": o["cold_time_s_median"] / t_de,
-                "cold_call_time_over_de_time": o["cold_call_time_s_median"] / t_de,
-                "warm_optimiser_time_over_de_time_to_reach": o["warm_time_s_median"] / t_reach,
-                "cold_optimiser_time_over_de_time_to_reach": o["cold_time_s_median"] / t_reach,
-                "optimiser_minus_de_worst_per_s": r.worst_case_growth_rate - de.worst_case_growth_rate,
-                "optimiser_minus_best_grid_worst_per_s": r.worst_case_growth_rate - best_grid,
-                "optimiser_mass_minus_lightest_verified_feasible_grid_mass": (
-                    r.total_mass_ratio - min(feasible_grid) if feasible_grid else None),
-                "optimiser_mass_minus_de_mass": r.total_mass_ratio - sum(v["mass_ratio"] for v in entry["differential_evolution"]["variables"]),
-            }
-            rt = entry["ratios"]
-            print(f"{host_name:13s} {objective:15s} warm {o['warm_time_s_median']:.3f} s (IPOPT {o['warm_ipopt_time_s_median']:.3f}, "
-                  f"LAPACK {o['warm_lapack_verification_time_s_median']:.3f}) cold {o['cold_time_s_median']:.3f} s "
-                  f"call {o['cold_call_time_s_median']:.3f} s worst {r.worst_case_growth_rate:9.4f} mass {r.total_mass_ratio:.5f} "
-                  f"({r.solver_status}, verified {r.verified}) | DE {t_de:.3f} s (reach {t_reach:.3f}) worst "
-                  f"{de.worst_case_growth_rate:9.4f} | warm/DE {rt['warm_optimiser_time_over_de_time']:.3f} "
-                  f"cold/DE {rt['cold_optimiser_time_over_de_time']:.3f} call/DE {rt['cold_call_time_over_de_time']:.3f}",
-                  flush=True)
+            entry, out["settings"] = host_objective(host, objective, args.repeats, resolutions)
+            _print(host_name, objective, entry)
             out["hosts"][host_name][objective] = entry
-            for res, g in entry["grid"].items():
-                print(f"{'':29s} grid {res:>3s}^3 {g['time_s']:6.2f} s worst {g['worst_case_growth_rate']:9.4f} "
-                      f"mass {g['variables'][0]['mass_ratio']:.4f}", flush=True)
     pathlib.Path(args.out).write_text(json.dumps(out, indent=1, default=float))
     print(f"wrote {args.out}")
 

@@ -1,23 +1,29 @@
-"""The seed's claims table (tmd_design.claims): coverage of the seed's sections, computed values,
+"""The seed's claims table (tmd_design.seed_study): coverage of the seed's sections, computed values,
 and spot values pinned against independent closed forms and independent eigenvalue computations."""
 
 from __future__ import annotations
 
 import json
 import math
+import pickle
 
 import numpy as np
 import pytest
 from pydantic import ValidationError
 from scipy.optimize import brentq
 
-from tmd_design.claims import SECTIONS, ClaimContext, run_claims
-from tmd_design.claims.catalogue import claim_ky_oscillation, mu_crit
-from tmd_design.models import TMDAttachment, friction_oscillator, tmd_si, with_tmds
+from tmd_design.core import TMD, tmd_si
+from tmd_design.models import friction_oscillator, with_tmds
 from tmd_design.progress import RunOptions
+from tmd_design.report.figures import Figures
+from tmd_design.report.render import claims as render
+from tmd_design.seed_study import BASE, SECTIONS, ClaimContext, ClaimsResult, check_claims, run_claims
+from tmd_design.seed_study.catalogue import claim_ky_oscillation
+from tmd_design.seed_study.hosts import problem_path, shipped_host
+from tmd_design.seed_study.mechanics import mu_crit
 from tmd_design.spec.claims import ClaimsSpec
+from tmd_design.spec.loader import ProblemError
 from tmd_design.stability import spectral_abscissa
-from tmd_design.seed_study.hosts import shipped_host
 
 LOW_EDGE = shipped_host("seed_tmd_variant")
 
@@ -52,14 +58,17 @@ MAIN = dict(kx_N_per_m=11 * SCALE, ky_N_per_m=20 * SCALE, kc_N_per_m=10 * SCALE,
 VARIANT = dict(LOW_EDGE)
 
 
-@pytest.fixture(scope="module")
-def result():
-    return run_claims(ClaimsSpec(), QUIET)
+MAIN_NAME, VARIANT_NAME = "brake_moan_260hz", "seed_tmd_variant"  # the hosts' one name: their problem's
 
 
 @pytest.fixture(scope="module")
 def ctx():
-    return ClaimContext(QUIET)
+    return ClaimContext.from_problem(problem_path("seed_study"), QUIET)
+
+
+@pytest.fixture(scope="module")
+def result(ctx):
+    return check_claims(ctx)
 
 
 def _sigma(values: dict) -> float:
@@ -90,17 +99,48 @@ def test_tmd_claims_name_both_models(result):
     """Issue 10 item 4: the TMD sections are checked on the main model and the variant."""
     for section in ("TMD Parameter Study Results", "Time-Domain Verification and Robustness Study",
                     "Constant sinusoidal oscillation", "Conclusion"):
-        models = {c.model.split(":")[0].split(" (")[0] for c in result.claims if c.section == section}
-        assert {"main", "low-k_y-edge variant"} <= models, (section, models)
+        models = {c.model.split(";")[0].split(",")[0].split(" (")[0] for c in result.claims if c.section == section}
+        assert {MAIN_NAME, VARIANT_NAME} <= models, (section, models)
+
+
+def test_every_row_names_one_of_the_three_hosts(result):
+    """One name per host, everywhere: every claim's and alternative's model starts with it."""
+    names = (BASE, MAIN_NAME, VARIANT_NAME)
+    assert tuple(n for n, _ in result.hosts) == names
+    for row in result.claims + result.alternatives:
+        assert row.model.startswith(names), row
+    assert tuple(n for n, _ in result.maps) == (MAIN_NAME, VARIANT_NAME)
 
 
 def test_summary_is_json_and_report_has_one_row_per_claim(result, tmp_path):
-    json.dumps(result.to_summary())
-    md = result.report_markdown(tmp_path, "figures")
+    rows = render.summary(result)
+    json.dumps(rows)
+    assert [r["kind"] for r in rows] == ["claim"] * len(result.claims) + ["alternative"] * len(result.alternatives)
+    md = render.markdown(result, Figures(tmp_path))
     rows = [ln for ln in md.splitlines() if ln.startswith("| ") and ln.endswith(" |")]
     assert len(rows) == 2 + len(result.claims) + len(result.alternatives)  # two header rows
-    assert (tmp_path / "claims_tmd_map_main.png").exists()
+    assert (tmp_path / f"claims_tmd_map_{MAIN_NAME}.png").exists()
     assert "| seed section | claim | seed's value | tmd_design's value | model | holds | note |" in md
+
+
+def test_renderer_draws_both_tmd_maps_and_writes_a_section_body(result, tmp_path):
+    figures = Figures(tmp_path / "fig")
+    md = render.markdown(result, figures)
+    assert figures.names == [f"claims_tmd_map_{MAIN_NAME}.png", f"claims_tmd_map_{VARIANT_NAME}.png"]
+    assert all((tmp_path / "fig" / n).stat().st_size > 0 for n in figures.names)
+    assert not any(ln.startswith("## ") for ln in md.splitlines())  # the heading is the pipeline's
+    fig = render.draw_tmd_map(dict(result.maps)[VARIANT_NAME])
+    assert fig.axes and fig.axes[0].get_title().endswith(f"claims_{VARIANT_NAME}_tmd")
+
+
+def test_result_is_plain_data_that_pickles(result):
+    back = pickle.loads(pickle.dumps(result))
+    assert isinstance(back, ClaimsResult) and back.kind == "claims"
+    assert back.claims == result.claims and back.alternatives == result.alternatives
+    assert back.choices == result.choices and back.hosts == result.hosts
+    for (n0, m0), (n1, m1) in zip(result.maps, back.maps):
+        assert n0 == n1 and np.array_equal(m0.spectral_abscissa, m1.spectral_abscissa)
+        assert m1.markers == (("seed 5 %/10 %", 0.05, 0.10),)
 
 
 def test_mu_crit_matches_the_discriminant():
@@ -146,12 +186,35 @@ def test_calibrated_main_model_matches_the_contract_fixture(ctx):
         assert n[k] == pytest.approx(v, rel=1e-6), k
 
 
-@pytest.mark.parametrize("values, sign, key", [(MAIN, +1, "main"), (VARIANT, -1, "low-k_y")])
+def test_hosts_are_the_shipped_problems_hosts(ctx):
+    """The claims load the problems instead of restating them: the same hosts as seed_study.hosts."""
+    assert (ctx.main_name, ctx.variant_name) == (MAIN_NAME, VARIANT_NAME)
+    assert dict(ctx.main.nominal) == dict(shipped_host(MAIN_NAME))
+    assert dict(ctx.variant.nominal) == VARIANT
+    assert ctx.calibration_spec.multistart == 8  # the problem's own calibration section
+    assert ctx.target_frequency_hz == 260.0 and ctx.target_growth_rate_per_s == 12.8
+    # The base model is the seed_study problem's model section.
+    assert dict(ctx.base.nominal) == dict(friction_oscillator().nominal)
+
+
+def test_seed_time_domain_runs_keep_their_durations(ctx):
+    """Regimes 20 s, critical 100 s, nonlinear 40 s, all from x(0) = 0.01 m (ClaimContext.baselines)."""
+    study = ctx.baselines
+    durations = {(r.scenario, r.design): r.trajectory.duration_s for r in study.runs}
+    assert durations == {("mu_0.2", "no_tmd"): 20.0, ("mu_0.362", "no_tmd"): 100.0, ("mu_0.4", "no_tmd"): 20.0,
+                         ("geometric_mu_0.5", "geometric_consistent"): 40.0,
+                         ("geometric_mu_0.5", "geometric_seed"): 40.0, ("geometric_mu_0.5", "linear"): 40.0}
+    for r in study.runs:
+        assert r.trajectory.dof("x")[0] == 0.01 and r.trajectory.dof("y")[0] == 0.0
+    assert study.run("geometric_mu_0.5", "geometric_seed").anchor_distance_m == 1.0
+
+
+@pytest.mark.parametrize("values, sign, key", [(MAIN, +1, MAIN_NAME), (VARIANT, -1, VARIANT_NAME)])
 def test_seed_tmd_verdict_per_model_matches_direct_eigenvalues(result, values, sign, key):
     """The 5 %/10 % TMD tuned to 260 Hz: destabilising on the main model, stabilising on the variant."""
     host = friction_oscillator(values)
     m, k, d = tmd_si(0.05, 1.0, 0.10, 1.0, 2 * math.pi * 260.0)
-    model = with_tmds(host, [TMDAttachment("tmd1", "y", m, k, d)])
+    model = with_tmds(host, [TMD("tmd1", "y", m, k, d, 1.0, 260.0)])
     sigma = float(spectral_abscissa(np.array(model.state_function(model.parameter_vector()))))
     assert np.sign(sigma) == sign and abs(sigma) > 5.0
     (row,) = [c for c in result.claims if c.section == "Conclusion" and "effectively stabilises" in c.claim_text
@@ -166,7 +229,7 @@ def test_progressive_failure_time_is_explained_by_the_nominal_growth_rate(result
 
 
 def test_problem_file_sections_validate():
-    """problems/seed_study.yaml: seed base model + a claims section (the lead wires it into Problem)."""
+    """problems/seed_study.yaml: seed base model + a claims section naming the problems it loads."""
     import pathlib
 
     import yaml
@@ -176,11 +239,20 @@ def test_problem_file_sections_validate():
     data = yaml.safe_load((pathlib.Path(__file__).parents[1] / "problems" / "seed_study.yaml").read_text())
     spec = ClaimsSpec.model_validate(data["claims"])
     assert spec.enabled and spec.alternatives
+    assert (spec.main_problem, spec.variant_problem) == ("brake_moan_260hz.yaml", "seed_tmd_variant.yaml")
+    assert (spec.main_problem, spec.variant_problem) == (ClaimsSpec().main_problem, ClaimsSpec().variant_problem)
+    assert all((problem_path("seed_study").parent / f).is_file() for f in (spec.main_problem, spec.variant_problem))
     params = FrictionModelSpec.model_validate(data["model"]).parameters
     assert (params.kx_N_per_m, params.ky_N_per_m, params.kc_N_per_m, params.m_kg) == (11.0, 20.0, 10.0, 1.0)
 
 
-def test_disabled_and_strict_spec():
-    assert run_claims(ClaimsSpec(enabled=False), QUIET).claims == ()
+def test_disabled_and_strict_spec(ctx, tmp_path):
+    assert run_claims(ClaimsSpec(enabled=False), ctx.base, tmp_path, QUIET).claims == ()
     with pytest.raises(ValidationError):
         ClaimsSpec(enabled=True, unknown=1)
+    with pytest.raises(ValidationError):
+        ClaimsSpec(main_problem="brake_moan_260hz")
+    with pytest.raises(ProblemError, match="claims.main_problem: problem file not found"):
+        ClaimContext.load(ClaimsSpec(), ctx.base, tmp_path, QUIET)
+    with pytest.raises(ProblemError, match="no calibration section"):
+        ClaimContext.load(ClaimsSpec(main_problem="seed_tmd_variant.yaml"), ctx.base, problem_path("seed_study").parent)

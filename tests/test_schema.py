@@ -179,3 +179,10 @@ def test_misspelt_design_reference_is_caught_before_the_run(tmp_path):
         """)
     msg = error_of(text, tmp_path)
     assert "floquet[0].design: expected a known design" in msg and "did you mean 'optimised'?" in msg
+
+
+def test_schema_1_keys_name_their_schema_2_spelling(tmp_path):
+    # Renamed keys (README, "Migrating from schema 1") are errors that say the new name.
+    msg = error_of(GOOD + "certificates: {drift_parameter: ky_N_per_m, interval: [0.7, 1.3]}\n", tmp_path)
+    assert "certificates.drift_parameter: unknown key; renamed to 'parameter' in schema 2" in msg
+    assert "certificates.interval: unknown key; renamed to 'range' in schema 2" in msg

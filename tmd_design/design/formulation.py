@@ -327,31 +327,55 @@ class EpigraphProblem:
         nf, nh = self.n_fac, ev.host.n_dof
         self.s_t = options.sigma_scale_per_s / space.omega_ref_rad_per_s
         self.free = free = np.flatnonzero(space.free)
-        lo, hi = space.lower, space.upper
         dofs = sorted(set(ev._host_dof))
         self.minor_keys = [frozenset(J) for r in range(len(dofs) + 1) for J in itertools.combinations(dofs, r)]
         self.minor_len = [2 * (nh - len(J)) + 1 for J in self.minor_keys]
         n_data = sum(self.minor_len) + 1 + 3 * space.n_tmd
         self.n_data = n_data
 
-        # one scenario, symbolic data
-        u = ca.SX.sym("u", free.size)
-        z = ca.SX.sym("z")
-        fac = ca.SX.sym("fac", 2 * nf)
-        data = ca.SX.sym("data", n_data)
+        u, z = ca.SX.sym("u", free.size), ca.SX.sym("z")
+        fac, data = ca.SX.sym("fac", 2 * nf), ca.SX.sym("data", n_data)
+        self.shifted = options.factor_variables == "shifted"
+        g1 = self._scenario_constraints(u, z, fac, data)
+        G = ca.Function("scenario", [u, z, fac, data], [g1])
+
+        # The whole NLP: unknowns w = [u, z, vec(F)], parameters [weights, vec(P)]; in SX (the
+        # mapped scenario function expanded) or MX (a graph calling the mapped SX function).
+        Sym = ca.MX if options.graph == "MX" else ca.SX
+        nu, nd, nfs = free.size, free.size + 1, 2 * nf
+        W = Sym.sym("w", nd + nfs * self.n_slots)
+        F = ca.reshape(W[nd:], nfs, self.n_slots)
+        Pp = Sym.sym("p", 2 + n_data * self.n_slots)
+        P = ca.reshape(Pp[2:], n_data, self.n_slots)
+        g = ca.vec(G.map(self.n_slots)(W[:nu], W[nu], F, P))
+        nlp = {"x": W, "f": self._objective(Sym, W, Pp), "g": g, "p": Pp}
+        derivative_opts = {}
+        if options.derivatives == "blockwise":
+            derivative_opts = _blockwise_derivatives(Sym, g1, (u, z, fac, data), nlp, self.n_slots, nd)
+        self.solver = ca.nlpsol("tmd_minmax", "ipopt", nlp, {**self._ipopt_options(), **derivative_opts})
+        eq = np.zeros(g1.numel(), dtype=bool)
+        eq[: 2 * nf] = True  # the coefficient match; the plain form's root conditions are >= 0
+        eq = np.tile(eq, self.n_slots)
+        self.lbg = np.zeros(g.numel())
+        self.ubg = np.where(eq, 0.0, np.inf)
+        self.n_w = free.size + 1 + 2 * nf * self.n_slots
+        self.factor_lower = 0.0 if self.shifted else -np.inf
+
+    def _scenario_constraints(self, u: ca.SX, z: ca.SX, fac: ca.SX, data: ca.SX) -> ca.SX:
+        """One scenario's constraints: coefficient match (and, plain form, the root conditions)."""
+        space, nf = self.space, self.n_fac
+        lo, hi = space.lower, space.upper
         x = [ca.SX(float(lo[i])) for i in range(lo.size)]
-        for k, i in enumerate(free):
+        for k, i in enumerate(self.free):
             x[i] = lo[i] + (hi[i] - lo[i]) * u[k]
-        xs = ca.vertcat(*x)
         minors, pos = {}, 0
         for key, n in zip(self.minor_keys, self.minor_len):
             minors[key] = [data[pos + j] for j in range(n)]
             pos += n
         det_mh = data[pos]
         tol_f = data[pos + 1 : pos + 1 + 3 * space.n_tmd]
-        a = scenario_char_poly(space, ev._host_dof, minors, xs * tol_f, det_mh)
+        a = scenario_char_poly(space, self.ev._host_dof, minors, ca.vertcat(*x) * tol_f, det_mh)
         s2 = self.s_t**2
-        self.shifted = options.factor_variables == "shifted"
         if self.shifted:
             # Unknowns B_k = (b_k + 2 t) / (2 s_t) and C_k = t^2 + b_k t + c_k, the coefficients of
             # factor k of p_s(mu + t): its roots have real part <= t iff B_k >= 0 and C_k >= 0, so
@@ -363,60 +387,30 @@ class EpigraphProblem:
         g1 = ca.vertcat(*prod[: 2 * nf]) - a
         if not self.shifted:
             g1 = ca.vertcat(g1, *to_shifted(beta, c, z, s2))  # the root conditions, >= 0
-        G = ca.Function("scenario", [u, z, fac, data], [g1])
+        return g1
 
-        # The whole NLP: unknowns w = [u, z, vec(F)], parameters [weights, vec(P)]; in SX (the
-        # mapped scenario function expanded) or MX (a graph calling the mapped SX function).
-        Sym = ca.MX if options.graph == "MX" else ca.SX
-        nu, nd, nfs = free.size, free.size + 1, 2 * nf
-        W = Sym.sym("w", nd + nfs * self.n_slots)
-        U, Z = W[:nu], W[nu]
-        F = ca.reshape(W[nd:], nfs, self.n_slots)
-        Pp = Sym.sym("p", 2 + n_data * self.n_slots)
-        wts = Pp[:2]
-        P = ca.reshape(Pp[2:], n_data, self.n_slots)
-        g = ca.vec(G.map(self.n_slots)(U, Z, F, P))
-        lo_dm, span = ca.DM(lo[free]), ca.DM(hi[free] - lo[free])
-        x_free = lo_dm + span * U
+    def _objective(self, Sym, W, Pp):
+        """weights[0] * (z + tie-break) + weights[1] * (unit mass + regularisation * z)."""
+        space, free, reg = self.space, self.free, self.options.regularisation
+        lo, hi = space.lower, space.upper
+        U, Z = W[: free.size], W[free.size]
+        x_free = ca.DM(lo[free]) + ca.DM(hi[free] - lo[free]) * U
         xu = [Sym(float(lo[i])) for i in range(lo.size)]
         for k, i in enumerate(free):
             xu[i] = x_free[k]
         xu = ca.vertcat(*xu)
-        reg = options.regularisation
         tie = [U[k] for k, i in enumerate(free) if DESIGN_VARIABLES[i % 3] in ("mass_ratio", "damping_ratio")]
         mass = space.kind_index("mass_ratio").tolist()
         f_minmax = Z + reg * (ca.sum1(ca.vertcat(*tie)) if tie else 0)
         f_mass = ca.sum1(xu[mass]) / float(np.sum(hi[mass])) + reg * Z
-        f = wts[0] * f_minmax + wts[1] * f_mass
-        nlp = {"x": W, "f": f, "g": g, "p": Pp}
-        derivative_opts = {}
-        if options.derivatives == "blockwise":
-            derivative_opts = _blockwise_derivatives(Sym, g1, (u, z, fac, data), nlp, self.n_slots, nd)
-        opts = {
-            "print_time": False,
-            "ipopt": {
-                "print_level": 0,
-                "sb": "yes",
-                "max_iter": options.max_iter,
-                "tol": options.tol,
-                "acceptable_tol": options.acceptable_tol,
-                "constr_viol_tol": options.feasibility_tol,
-                "mu_strategy": options.mu_strategy,
-                "mu_oracle": options.mu_oracle,
-                "bound_push": options.bound_push,
-                "bound_frac": options.bound_frac,
-            },
-        }
-        self.solver = ca.nlpsol("tmd_minmax", "ipopt", nlp, {**opts, **derivative_opts})
-        n_g1 = g1.numel()
-        n_eq1 = 2 * nf
-        eq = np.zeros(n_g1, dtype=bool)
-        eq[:n_eq1] = True
-        eq = np.tile(eq, self.n_slots)
-        self.lbg = np.zeros(g.numel())
-        self.ubg = np.where(eq, 0.0, np.inf)
-        self.n_w = free.size + 1 + 2 * nf * self.n_slots
-        self.factor_lower = 0.0 if self.shifted else -np.inf
+        return Pp[0] * f_minmax + Pp[1] * f_mass
+
+    def _ipopt_options(self) -> dict:
+        o = self.options
+        return {"print_time": False, "ipopt": {
+            "print_level": 0, "sb": "yes", "max_iter": o.max_iter, "tol": o.tol, "acceptable_tol": o.acceptable_tol,
+            "constr_viol_tol": o.feasibility_tol, "mu_strategy": o.mu_strategy, "mu_oracle": o.mu_oracle,
+            "bound_push": o.bound_push, "bound_frac": o.bound_frac}}
 
     # ----------------------------------------------------------------------------------------
     def padded(self, scen: ScenarioSet) -> ScenarioSet:

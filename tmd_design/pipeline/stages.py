@@ -20,6 +20,7 @@ from ..floquet import stage as floquet
 from ..identify import stage as identification
 from ..montecarlo import stage as monte_carlo
 from ..nondim import stage as nondimensional
+from ..seed_study import stage as claims
 from ..spec.problem import Problem
 from ..studies import stage as studies
 from ..timedomain import stage as time_domain
@@ -31,13 +32,6 @@ def _keep(ctx: Context, result: Any) -> Context:
 
 def _ok(result: Any) -> Outcome:
     return OK
-
-
-def _claims(spec, ctx: Context):
-    # TRANSITION: imported when run while the seed study moves into its own package.
-    from ..claims import stage
-
-    return stage.run(spec, ctx)
 
 
 @dataclass(frozen=True)
@@ -88,6 +82,5 @@ STAGES: tuple[Stage, ...] = (
     Stage("monte_carlo", "Monte Carlo robustness", monte_carlo.applies, lambda p: p.studies, monte_carlo.run),
     Stage("nondimensional", "Nondimensional form and Pi groups", lambda p: p.nondimensional is not None,
           lambda p: p.nondimensional, nondimensional.run),
-    Stage("claims", "The seed's claims, checked", lambda p: p.claims is not None and p.claims.enabled,
-          lambda p: p.claims, _claims),
+    Stage("claims", "The seed's claims, checked", claims.applies, lambda p: p.claims, claims.run),
 )

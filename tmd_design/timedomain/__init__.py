@@ -70,19 +70,3 @@ __all__ = [
     "simulate_geometric",
 ]
 
-
-# TRANSITION (redesign in progress): tmd_design/claims/context.py still imports ``Design`` and
-# ``seed_baselines`` from here until the seed study is rebuilt on the public API; this hook keeps
-# the pipeline importable meanwhile. Remove it with the old claims package.
-def __getattr__(name: str):
-    if name == "Design":
-        from ..core import Design
-
-        return Design
-    if name == "seed_baselines":
-        def seed_baselines(*args, **kwargs):
-            raise NotImplementedError("timedomain.seed_baselines was removed (issue 15): the seed study defines "
-                                      "its own runs with Scenario, simulate, simulate_geometric and analyse")
-
-        return seed_baselines
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,56 +1,50 @@
 """One renderer per result type: ``summary(result) -> dict`` and ``markdown(result, figures) -> str``.
 
-A renderer reads a result's data and draws; it never solves anything and never imports CasADi or
-an analysis module. Results name their type by a ``kind`` class attribute, which selects the
-renderer module here (each lists the kinds it renders in ``KINDS``).
+A renderer reads a result's data and draws; it never solves anything and never imports CasADi, a
+solver or an analysis module. Results name their type by a ``kind`` class attribute, which selects
+the renderer module here (each lists the kinds it renders in ``KINDS``).
 """
 
 from __future__ import annotations
 
-import importlib
 from types import ModuleType
 from typing import Any
 
 from ..figures import Figures
+from . import (
+    branches,
+    calibration,
+    certificates,
+    claims,
+    design,
+    floquet,
+    identification,
+    map2d,
+    monte_carlo,
+    nondimensional,
+    studies,
+    sweep,
+    time_domain,
+)
 
-# TRANSITION (redesign in progress): renderer modules are imported by name while the result types
-# move over one by one; a result type without a renderer falls back to its own methods.
-MODULES = ("map2d", "studies", "sweep", "design", "branches", "certificates", "time_domain", "floquet",
-           "monte_carlo", "nondimensional", "identification", "calibration", "claims")
-
-
-def _load() -> dict[str, ModuleType]:
-    out = {}
-    for name in MODULES:
-        try:
-            module = importlib.import_module(f"{__name__}.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"{__name__}.{name}":
-                raise
-            continue
-        out.update({kind: module for kind in module.KINDS})
-    return out
-
-
-RENDERERS: dict[str, ModuleType] = _load()
+MODULES = (branches, calibration, certificates, claims, design, floquet, identification, map2d, monte_carlo,
+           nondimensional, studies, sweep, time_domain)
+RENDERERS: dict[str, ModuleType] = {kind: module for module in MODULES for kind in module.KINDS}
 
 
-def renderer(result: Any) -> ModuleType | None:
-    return RENDERERS.get(getattr(result, "kind", ""))
+def renderer(result: Any) -> ModuleType:
+    """The renderer module of ``result`` (by its ``kind``)."""
+    kind = getattr(result, "kind", None)
+    if kind not in RENDERERS:
+        raise TypeError(f"no renderer for {type(result).__name__} (kind {kind!r}); known kinds: {', '.join(sorted(RENDERERS))}")
+    return RENDERERS[kind]
 
 
 def summary(result: Any):
     """The summary.json part of ``result``."""
-    r = renderer(result)
-    if r is not None:
-        return r.summary(result)
-    return result.to_summary()  # a result type not yet given a renderer
+    return renderer(result).summary(result)
 
 
 def markdown(result: Any, figures: Figures) -> str:
     """The report section body of ``result`` (its heading comes from the pipeline's stage list)."""
-    r = renderer(result)
-    if r is not None:
-        return r.markdown(result, figures)
-    figures.folder.mkdir(parents=True, exist_ok=True)
-    return result.report_markdown(figures.folder, figures.rel)
+    return renderer(result).markdown(result, figures)

@@ -1,4 +1,5 @@
-"""Pipeline stage ``claims``: the seed study's claims, checked."""
+"""Pipeline stage ``claims``: the seed study's claims, checked on the problem's model (the base) and
+on the hosts of the problems the ``claims`` section names."""
 
 from __future__ import annotations
 
@@ -14,4 +15,4 @@ def applies(problem: Problem) -> bool:
 
 
 def run(spec: ClaimsSpec, ctx: Context) -> ClaimsResult:
-    return run_claims(spec, ctx.options)
+    return run_claims(spec, ctx.host, ctx.base_dir, ctx.options, ctx.source)
