@@ -121,7 +121,7 @@ def summary(r) -> dict:
         "target": {
             "frequency_hz": _f(r.target_frequency_hz),
             "growth_rate_per_s": _f(r.target_growth_rate_per_s),
-            "eigenvalue": {"real": _f(r.target_growth_rate_per_s), "imag": _f(2 * np.pi * r.target_frequency_hz)},
+            "eigenvalue_per_s": {"real": _f(r.target_growth_rate_per_s), "imag": _f(2 * np.pi * r.target_frequency_hz)},
         },
         "structural_damping": r.structural_damping,
         "free": list(r.free_names),
