@@ -34,7 +34,8 @@ from scipy.optimize import minimize
 from _common import CALIBRATED, HERE, ROOT, machine, spread, versions, write_json
 from tmd_design.design import baselines as bl
 from tmd_design.design import design_tmd
-from tmd_design.design.solve import screened_starts, setup
+from tmd_design.design.setup import setup
+from tmd_design.design.starts import screened_starts
 from tmd_design.design.verify import verify_design
 from tmd_design.models import friction_oscillator
 from tmd_design.progress import RunOptions

@@ -317,7 +317,7 @@ def test_no_multistart_candidate_beats_the_reported_design(high, low):
     # Every multi-start candidate, checked here on the full dense grid (LAPACK), is no better than
     # the reported (fully verified) design by more than the documented selection resolution, and
     # every screening the selection used is a lower bound of that candidate's full check.
-    from tmd_design.design.solve import SELECTION_RESOLUTION_PER_S
+    from tmd_design.design.optimise import SELECTION_RESOLUTION_PER_S
 
     for host in (high, low):
         spec = fast_spec()
@@ -406,7 +406,7 @@ def test_two_tmds_design_is_verified_and_screened_without_a_full_grid(high):
     # Two TMDs (on y and x): six free variables, so the start screening uses Halton points (a 5^6
     # grid would be 15625 designs); the design still ends verified on the full dense grid, and
     # with twice the mass allowance it beats the best single TMD's verified worst case.
-    from tmd_design.design.solve import SCREEN_HALTON, screened_starts
+    from tmd_design.design.starts import SCREEN_HALTON, screened_starts
 
     one = fast_spec(tolerances={"as_scenarios": False})
     t = one.tmds[0]

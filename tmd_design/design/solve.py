@@ -1,17 +1,4 @@
-"""``design_tmd``: multi-start IPOPT on the epigraph NLP, exchange loop, LAPACK verification.
-
-Flow per objective: build the scenarios (drift samples x tolerance corners), solve from a few
-starts spread over the box and ranked by a LAPACK screening of the box, keep the best by a
-screening check (LAPACK on the scenarios and on a strided part of the dense grid refined around
-its worst points: a lower bound of the dense worst case, see ``screen_design``), then alternate
-"add the worst dense point, re-solve warm" until the dense worst case agrees with the sampled one
-(``exchange_tolerance_per_s`` or relative) or the round cap. The loop stops only on a full check
-(every dense point), so the final answer always has one; a screening can only prove a gap.
-
-Screenings are skipped where they cannot change the selection: a start whose sampled worst case,
-or its exact growth at the winner's worst screened points (both lower bounds), does not beat the
-winner's screened worst case by more than ``SELECTION_RESOLUTION_PER_S`` cannot win; a start that
-converged to an already checked design reuses that check.
+"""``design_tmd``: the robust TMD per objective, its verification, sensitivity and baselines.
 
 ``min_mass`` first needs the min-max optimum: if even that violates sigma <= -margin, no design
 in the box meets the constraint; the min-max design is reported as the best found with
@@ -21,287 +8,28 @@ in the box meets the constraint; the min-max design is reported as the best foun
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass, replace
+from dataclasses import replace
 
 import numpy as np
-from scipy.stats import qmc
 
 from ..models import SymbolicModel
-from ..progress import RunOptions, progress, status
+from ..progress import RunOptions, status
 from ..spec.design import DesignSpec
 from . import baselines as bl
-from .formulation import EpigraphProblem, FormulationOptions, NLPSolution
-from .result import BaselineResult, DesignResult
-from .scenarios import ScenarioSet, UncertainAxis, point_scenarios, scenario_product, tolerance_corners
 from .curves import design_curves
-from .space import DesignSpace
-from .verify import Evaluator, Verification, check_points, dense_counts, screen_design, sensitivity, verify_design
+from .formulation import NLPSolution
+from .optimise import FEASIBILITY_SLACK_PER_S, Clock, converged, optimise, solver_ok
+from .result import BaselineResult, DesignResult
+from .scenarios import ScenarioSet
+from .setup import Setup, setup
+from .starts import screened_starts
+from .verify import Verification, sensitivity
 
-FEASIBILITY_SLACK_PER_S = 1e-9
-# Multi-start selection: a start replaces the winner only if its verified worst case is lower by
-# more than this [1/s] (far below the 1e-3 1/s exchange tolerance); ties keep the earlier start.
-SELECTION_RESOLUTION_PER_S = 1e-6
-PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before a dense check
-SCREEN_GRID_MAX = 243  # start screening: full grid up to 3^5 / 5^3 designs (one TMD: 125)
-SCREEN_HALTON = 256  # else this many Halton designs
-PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange re-solve
-
-
-@dataclass(frozen=True)
-class Setup:
-    """Everything derived from (host, spec) once: space, axes, scenarios, evaluator, NLP."""
-
-    host: SymbolicModel
-    spec: DesignSpec
-    space: DesignSpace
-    axes: tuple[UncertainAxis, ...]
-    corners: np.ndarray
-    scenarios: ScenarioSet
-    counts: tuple[int, ...]
-    ev: Evaluator
-    problem: EpigraphProblem
-    dense: ScenarioSet
-    dense_nominal: ScenarioSet
-
-    def verify(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
-        """The full check: LAPACK on the scenarios and on every dense point."""
-        return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense, scenario_growth)
-
-    def screen(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
-        """The screening check (a lower bound of :meth:`verify`'s worst case, ``complete=False``)."""
-        return screen_design(self.ev, x, scen, self.dense, self.counts, scenario_growth=scenario_growth)
-
-
-def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
-    """Build the design space, scenario set and the (single) NLP of a spec."""
-    bounds = [(t.name, t.dof, t.bounds("mass_ratio"), t.bounds("tuning_ratio"), t.bounds("damping_ratio"))
-              for t in spec.tmds]
-    space = DesignSpace.build(host, bounds, spec.reference_frequency_hz)
-    axes = tuple(UncertainAxis(u.parameter, u.range[0], u.range[1], u.samples, u.sampling) for u in spec.uncertain)
-    tol = spec.tolerances.relative()
-    corners = tolerance_corners(tol, space.n_tmd) if spec.tolerances.as_scenarios else np.ones((1, 3 * space.n_tmd))
-    scen = scenario_product(host, axes, corners)
-    counts = tuple(dense_counts(axes, spec.verification.dense_points, spec.verification.dense_points_2d))
-    ev = Evaluator(host, space)
-    fo = FormulationOptions(
-        sigma_scale_per_s=spec.solver.sigma_scale_per_s,
-        regularisation=spec.solver.regularisation,
-        max_iter=spec.solver.max_iter,
-    )
-    problem = EpigraphProblem(ev, len(scen) + spec.verification.max_exchange_rounds, fo)
-    dense = scenario_product(host, axes, corners, counts=counts, sampling="uniform")
-    dense_nominal = scenario_product(host, axes, np.ones((1, 3 * space.n_tmd)), counts=counts, sampling="uniform")
-    return Setup(host, spec, space, axes, corners, scen, counts, ev, problem, dense, dense_nominal)
-
-
-def starts(space: DesignSpace, count: int, seed: int = 0) -> np.ndarray:
-    """``count`` starting designs: the box centre, then scrambled Halton points (fixed seed)."""
-    free = np.flatnonzero(space.free)
-    out = [space.center()]
-    if count > 1 and free.size:
-        u = qmc.Halton(d=free.size, seed=seed).random(count - 1)
-        for row in u:
-            x = space.center()
-            x[free] = space.lower[free] + (space.upper[free] - space.lower[free]) * row
-            out.append(x)
-    return np.array(out[:count])
-
-
-def screened_starts(s: "Setup", count: int, objective: str, per_axis: int = 5, min_distance: float = 0.3,
-                    seed: int = 0, cache: dict | None = None) -> np.ndarray:
-    """``count`` starts spread over the box and ranked by a cheap LAPACK screening.
-
-    Candidates: a ``per_axis`` uniform grid (cell centres) plus Halton points, or only
-    ``SCREEN_HALTON`` Halton points where the grid would exceed ``SCREEN_GRID_MAX``; score: worst case
-    over the drift samples at the nominal tolerance corner (min_mass: mass plus an exact penalty).
-    Picked greedily, best first, at least ``min_distance`` apart in the unit box, so the starts
-    stay spread (different basins) but none wastes IPOPT iterations in a hopeless corner.
-    ``cache`` (one design call's dict) shares the LAPACK screening between the objectives.
-    """
-    space = s.space
-    free = np.flatnonzero(space.free)
-    if free.size == 0:
-        return space.center()[None]
-    lo, span = space.lower[free], space.upper[free] - space.lower[free]
-    if per_axis**free.size <= SCREEN_GRID_MAX:
-        g = (np.arange(per_axis) + 0.5) / per_axis
-        U = np.stack(np.meshgrid(*[g] * free.size, indexing="ij"), axis=-1).reshape(-1, free.size)
-        U = np.vstack([U, qmc.Halton(d=free.size, seed=seed).random(max(count, 8))])
-    else:  # a full grid would explode with the TMD count (5^9 designs for 3 TMDs): Halton only
-        U = qmc.Halton(d=free.size, seed=seed).random(max(count, SCREEN_HALTON))
-    X = space.expand(lo + span * U)
-    nominal = np.all(s.scenarios.tolerance_factors == 1.0, axis=1)
-    sub = s.scenarios.subset(np.flatnonzero(nominal)) if nominal.any() else s.scenarios
-    key = ("screening", count, per_axis, seed)
-    if cache is not None and key in cache:
-        worst = cache[key]
-    else:
-        worst = s.ev.worst(X, sub)
-        if cache is not None:
-            cache[key] = worst
-    if objective == "min_mass":
-        m = space.kind_index("mass_ratio")
-        score = X[:, m].sum(axis=1) / space.upper[m].sum() + np.maximum(worst + s.spec.margin_per_s, 0.0)
-    else:
-        score = worst
-    picked: list[int] = []
-    for i in np.argsort(score):
-        if all(np.linalg.norm(U[i] - U[j]) >= min_distance for j in picked):
-            picked.append(int(i))
-        if len(picked) == count:
-            break
-    return X[picked]
-
-
-def _converged(v: Verification, spec: DesignSpec) -> bool:
-    tol = max(spec.verification.exchange_tolerance_per_s, spec.verification.exchange_tolerance_relative * abs(v.scenario_worst_growth_rate))
-    return v.gap <= tol
-
-
-@dataclass
-class _Clock:
-    """Time accumulated by one run, per part [s] (local to the run, never shared)."""
-
-    ipopt: float = 0.0
-    verification: float = 0.0
-
-    def lapack(self, check, *args):
-        """``check(*args)``, its time added to ``verification``."""
-        t0 = time.perf_counter()
-        out = check(*args)
-        self.verification += time.perf_counter() - t0
-        return out
-
-
-class _Candidate:
-    """One multi-start result; its screening check is computed on first use only.
-
-    The sampled worst case (LAPACK on the optimisation scenarios) is a lower bound of the
-    screened worst case, which lets the selection skip checks that cannot change the winner.
-    """
-
-    def __init__(self, s: "Setup", sol: NLPSolution, clock: _Clock) -> None:
-        self.s, self.sol, self.clock = s, sol, clock
-        self.scenario_growth = clock.lapack(s.ev.growth, sol.x, s.scenarios)[0]
-        self.scenario_worst = float(self.scenario_growth.max())
-        self._v: Verification | None = None
-
-    @property
-    def checked(self) -> bool:
-        return self._v is not None
-
-    @property
-    def v(self) -> Verification:
-        if self._v is None:
-            self._v = self.clock.lapack(self.s.screen, self.sol.x, self.s.scenarios, self.scenario_growth)
-        return self._v
-
-    def full_check(self) -> Verification:
-        """Replace the screening by the full dense check (computed once)."""
-        if self._v is None or not self._v.complete:
-            self._v = self.clock.lapack(self.s.verify, self.sol.x, self.s.scenarios, self.scenario_growth)
-        return self._v
-
-    def share(self, other: "_Candidate") -> None:
-        """Reuse ``other``'s check (same design to 1e-6 of the box)."""
-        if other._v is not None:
-            self._v = other._v
-
-
-def _beats_worst(a: _Candidate, b: _Candidate) -> bool:
-    """Screened worst case of ``a`` below ``b``'s by more than ``SELECTION_RESOLUTION_PER_S``.
-
-    Lower bounds of a's screened worst case decide first without a screening: its sampled worst
-    and its growth at b's ``PROBE_POINTS`` worst screened points (an exact LAPACK value at each).
-    Starts converging to (nearly) the same optimum are settled this way.
-    """
-    bar = b.v.worst_case_growth_rate - SELECTION_RESOLUTION_PER_S
-    if a.scenario_worst >= bar:
-        return False
-    top = np.argsort(b.v.dense_growth)[-PROBE_POINTS:]
-    probe = float(a.clock.lapack(a.s.ev.growth, a.sol.x, b.v.dense.subset(top)).max())
-    if probe >= bar:
-        return False
-    return a.v.worst_case_growth_rate < bar
-
-
-def _better(objective: str, a: _Candidate, b: _Candidate | None, space: DesignSpace, limit: float) -> bool:
-    """Is ``a`` better than ``b``? Dense checks only where the lower bounds cannot decide."""
-    if b is None:
-        return True
-    if objective == "min_max_growth":
-        return _beats_worst(a, b)
-    mass = space.kind_index("mass_ratio")
-    fa, fb = a.scenario_worst <= limit, b.scenario_worst <= limit
-    if fa != fb:
-        return fa
-    if fa:
-        return float(a.sol.x[mass].sum()) < float(b.sol.x[mass].sum())
-    return _beats_worst(a, b)
-
-
-def _optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions, clock: _Clock,
-              witness: bool = False):
-    """Multi-start, then the exchange loop on the winner. Returns (solution, verification, scen,
-    rounds, multistart log); IPOPT and LAPACK times go into ``clock``. ``witness``: the multi-start
-    and the loop stop as soon as a fully verified worst case meets -margin (min_mass only needs a
-    feasible start; infeasibility is still decided by a complete min-max run)."""
-    spec = s.spec
-    margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
-    limit = -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
-    best: _Candidate | None = None
-    cands: list[_Candidate] = []
-    width = s.space.upper - s.space.lower + 1e-300
-    for k, x0 in progress(enumerate(x_starts), f"multi-start {objective}", options, total=len(x_starts)):
-        sol = s.problem.solve(s.scenarios, objective, x0, margin_per_s=margin)
-        clock.ipopt += sol.time_s
-        c = _Candidate(s, sol, clock)
-        # Starts that converge to an already verified design reuse its verification.
-        for other in cands:
-            if np.max(np.abs(other.sol.x - sol.x) / width) < 1e-6:
-                c.share(other)
-                break
-        cands.append(c)
-        if _better(objective, c, best, s.space, limit):
-            best = c
-        status(f"  start {k + 1}/{len(x_starts)}: {sol.status}, sampled worst {c.scenario_worst:.4f} 1/s", options)
-        if witness and c.scenario_worst <= limit and _solver_ok(sol) and c.full_check().worst_case_growth_rate <= limit:
-            best = c  # a verified feasible design is all a witness needs: the other starts cannot matter
-            status("  feasible witness verified on the full dense grid: remaining starts skipped", options)
-            break
-    v = best.v  # the winner is always screened (the exchange loop needs its worst dense point)
-    log = [{"start": [float(a) for a in x0], "status": c.sol.status, "iterations": c.sol.iterations,
-            "x": [float(a) for a in c.sol.x], "sampled_worst_per_s": c.scenario_worst,
-            # None: screening skipped, since lower bounds of its worst case could not beat the winner
-            "screened_worst_per_s": c.v.worst_case_growth_rate if c.checked else None}
-           for x0, c in zip(x_starts, cands)]
-    sol = best.sol
-    scen, rounds = s.scenarios, 0
-    while True:
-        # Stopping needs an upper bound of the dense worst case: a screening only proves a gap.
-        stop = (_converged(v, spec) or rounds >= spec.verification.max_exchange_rounds
-                or (witness and v.worst_case_growth_rate <= limit))
-        if stop and not v.complete:
-            v = clock.lapack(s.verify, sol.x, scen)
-            continue
-        if stop:
-            break
-        i = v.dense_index
-        add = point_scenarios(s.host, v.dense.axis_names, v.dense.uncertain[i], v.dense.tolerance_factors[i])
-        scen = scen.concat(add)
-        rounds += 1
-        sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
-        clock.ipopt += sol.time_s
-        # The worst case usually moves to a neighbour of the last one: probe the last check's worst
-        # points first; a gap there already justifies the next exchange, else (loop top) check in full.
-        top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
-        v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top))
-        status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap at the probed points {v.gap:.2e} 1/s", options)
-    return sol, v, scen, rounds, log
+__all__ = ["Designer", "design_tmd", "design_tmd_all", "run_baselines", "run_objective", "setup"]
 
 
 def _result(s: Setup, objective: str, sol: NLPSolution, v: Verification, scen: ScenarioSet, rounds: int,
-            log: list, clock: _Clock, t0: float, feasible: bool, verified: bool, notes: list[str],
+            log: list, clock: Clock, t0: float, feasible: bool, verified: bool, notes: list[str],
             baselines: tuple[BaselineResult, ...], report: bool = True) -> DesignResult:
     spec = s.spec
     total = time.perf_counter() - t0  # the sensitivity report below is timed on its own
@@ -332,11 +60,6 @@ def _result(s: Setup, objective: str, sol: NLPSolution, v: Verification, scen: S
     )
 
 
-def _solver_ok(sol: NLPSolution) -> bool:
-    # Restoration_Failed / max-iterations can still end on a feasible, verified point: check it.
-    return sol.success or sol.primal_feasible
-
-
 def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignResult | None = None,
                   baselines: tuple[BaselineResult, ...] = (), report: bool = True, witness: bool = False,
                   cache: dict | None = None) -> DesignResult:
@@ -351,13 +74,13 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
     """
     t0 = time.perf_counter()
     spec = s.spec
-    clock = _Clock()
+    clock = Clock()
     cache = {} if cache is None else cache
     x_starts = screened_starts(s, spec.multistart, objective, cache=cache)
     notes: list[str] = []
     if objective == "min_max_growth":
-        sol, v, scen, rounds, log = _optimise(s, objective, x_starts, options, clock, witness)
-        verified = _converged(v, spec) and _solver_ok(sol)
+        sol, v, scen, rounds, log = optimise(s, objective, x_starts, options, clock, witness)
+        verified = converged(v, spec) and solver_ok(sol)
         if not verified:
             notes.append(f"not verified: status {sol.status}, dense-sampled gap {v.gap:.3g} 1/s")
         return _result(s, objective, sol, v, scen, rounds, log, clock, t0, True, verified, notes, baselines, report)
@@ -381,9 +104,9 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
                            sol.time_s, sol.constraint_violation, sol.objective, sol.n_scenarios, sol.w)
         return _result(s, objective, best, v, s.scenarios, 0, minmax.multistart, clock, t0, False, False,
                        notes, baselines, report)
-    sol, v, scen, rounds, log = _optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options, clock)
+    sol, v, scen, rounds, log = optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options, clock)
     feasible = v.worst_case_growth_rate <= limit
-    verified = feasible and _converged(v, spec) and _solver_ok(sol)
+    verified = feasible and converged(v, spec) and solver_ok(sol)
     if not feasible:
         notes.append(f"verified worst case {v.worst_case_growth_rate:.4f} 1/s violates -margin {-spec.margin_per_s} 1/s")
     return _result(s, objective, sol, v, scen, rounds, log, clock, t0, feasible, verified, notes, baselines, report)

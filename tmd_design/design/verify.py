@@ -20,6 +20,20 @@ from .space import DesignSpace
 CHUNK_MATRICES = 20000  # matrices per LAPACK batch: bounds memory at ~60 MB for 3 DOF
 
 
+def state_matrices(M: np.ndarray, D: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """State matrices of stacks of (M, D, K); a diagonal M (lumped masses, every TMD) is a row
+    scaling instead of a solve."""
+    n = M.shape[-1]
+    diag = np.diagonal(M, axis1=-2, axis2=-1)
+    if not np.array_equal(M, diag[..., :, None] * np.eye(n)):
+        return state_matrix(M, D, K)
+    A = np.zeros(M.shape[:-2] + (2 * n, 2 * n))
+    A[..., :n, n:] = np.eye(n)
+    A[..., n:, :n] = -K / diag[..., :, None]
+    A[..., n:, n:] = -D / diag[..., :, None]
+    return A
+
+
 @dataclass(frozen=True)
 class Evaluator:
     """Numeric M, D, K and growth rates of host + TMDs for batches of designs and scenarios."""
@@ -61,18 +75,7 @@ class Evaluator:
 
     def eigenvalues(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
         """LAPACK eigenvalues, shape (n_design, n_scenario, 2 n) [1/s]."""
-        M, D, K = self.matrices(X, scen)
-        n = M.shape[-1]
-        diag = np.diagonal(M, axis1=-2, axis2=-1)
-        if np.array_equal(M, diag[..., :, None] * np.eye(n)):
-            # diagonal mass matrix (lumped masses, every TMD): row scaling instead of a solve
-            A = np.zeros(M.shape[:-2] + (2 * n, 2 * n))
-            A[..., :n, n:] = np.eye(n)
-            A[..., n:, :n] = -K / diag[..., :, None]
-            A[..., n:, n:] = -D / diag[..., :, None]
-        else:
-            A = state_matrix(M, D, K)
-        return eigenvalues(A)
+        return eigenvalues(state_matrices(*self.matrices(X, scen)))
 
     def growth(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
         """Spectral abscissa [1/s] of every design (rows) in every scenario (columns)."""

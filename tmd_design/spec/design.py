@@ -82,12 +82,23 @@ class BaselinesSpec(Strict):
 
 
 class SolverSpec(Strict):
-    """IPOPT settings and the documented tie-break (see tmd_design.design.formulation)."""
+    """IPOPT settings and the documented tie-break (see tmd_design.design.formulation).
+
+    ``formulation``: ``factor`` (the characteristic polynomial as a product of lifted quadratic
+    factors, exact Hessian; its size grows with the host), ``band`` (LAPACK eigenvalues of the band
+    below each scenario's spectral abscissa with exact first derivatives, L-BFGS; its size does not
+    grow with the host) or ``auto`` (``factor`` up to ``factor_max_dof`` DOFs of host and TMDs,
+    ``band`` beyond: the measured crossover, see benchmarks/RESULTS.md). ``band_size``: eigenvalues
+    per scenario carried as constraints (default: number of TMDs + 2).
+    """
 
     regularisation: NonNegative = 1e-5
     sigma_scale_per_s: Positive = 10.0
     max_iter: int = Field(500, ge=1)
     feasibility_backoff_per_s: NonNegative = 2e-3
+    formulation: Literal["auto", "factor", "band"] = "auto"
+    factor_max_dof: int = Field(3, ge=1, le=12)
+    band_size: int | None = Field(None, ge=1, le=64)
 
 
 class DesignSpec(Strict):

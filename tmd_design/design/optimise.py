@@ -1,0 +1,188 @@
+"""Multi-start IPOPT and the exchange loop, with LAPACK checks deciding every selection and stop.
+
+Per objective: solve from a few starts, keep the best by a screening check (LAPACK on the
+scenarios and on a strided part of the dense grid refined around its worst points: a lower bound
+of the dense worst case, see ``screen_design``), then alternate "add the worst dense point,
+re-solve warm" until the dense worst case agrees with the sampled one (``exchange_tolerance_per_s``
+or relative) or the round cap. The loop stops only on a full check (every dense point), so the
+final answer always has one; a screening can only prove a gap.
+
+Screenings are skipped where they cannot change the selection: a start whose sampled worst case,
+or its exact growth at the winner's worst screened points (both lower bounds), does not beat the
+winner's screened worst case by more than ``SELECTION_RESOLUTION_PER_S`` cannot win; a start that
+converged to an already checked design reuses that check.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..progress import RunOptions, progress, status
+from ..spec.design import DesignSpec
+from .formulation import NLPSolution
+from .scenarios import point_scenarios
+from .setup import Setup
+from .space import DesignSpace
+from .verify import Verification, check_points
+
+FEASIBILITY_SLACK_PER_S = 1e-9
+# Multi-start selection: a start replaces the winner only if its verified worst case is lower by
+# more than this [1/s] (far below the 1e-3 1/s exchange tolerance); ties keep the earlier start.
+SELECTION_RESOLUTION_PER_S = 1e-6
+PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before a dense check
+PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange re-solve
+
+
+def solver_ok(sol: NLPSolution) -> bool:
+    # Restoration_Failed / max-iterations can still end on a feasible, verified point: check it.
+    return sol.success or sol.primal_feasible
+
+
+def converged(v: Verification, spec: DesignSpec) -> bool:
+    tol = max(spec.verification.exchange_tolerance_per_s, spec.verification.exchange_tolerance_relative * abs(v.scenario_worst_growth_rate))
+    return v.gap <= tol
+
+
+@dataclass
+class Clock:
+    """Time accumulated by one run, per part [s] (local to the run, never shared)."""
+
+    ipopt: float = 0.0
+    verification: float = 0.0
+
+    def lapack(self, check, *args):
+        """``check(*args)``, its time added to ``verification``."""
+        t0 = time.perf_counter()
+        out = check(*args)
+        self.verification += time.perf_counter() - t0
+        return out
+
+
+class _Candidate:
+    """One multi-start result; its screening check is computed on first use only.
+
+    The sampled worst case (LAPACK on the optimisation scenarios) is a lower bound of the
+    screened worst case, which lets the selection skip checks that cannot change the winner.
+    """
+
+    def __init__(self, s: Setup, sol: NLPSolution, clock: Clock) -> None:
+        self.s, self.sol, self.clock = s, sol, clock
+        self.scenario_growth = clock.lapack(s.ev.growth, sol.x, s.scenarios)[0]
+        self.scenario_worst = float(self.scenario_growth.max())
+        self._v: Verification | None = None
+
+    @property
+    def checked(self) -> bool:
+        return self._v is not None
+
+    @property
+    def v(self) -> Verification:
+        if self._v is None:
+            self._v = self.clock.lapack(self.s.screen, self.sol.x, self.s.scenarios, self.scenario_growth)
+        return self._v
+
+    def full_check(self) -> Verification:
+        """Replace the screening by the full dense check (computed once)."""
+        if self._v is None or not self._v.complete:
+            self._v = self.clock.lapack(self.s.verify, self.sol.x, self.s.scenarios, self.scenario_growth)
+        return self._v
+
+    def share(self, other: "_Candidate") -> None:
+        """Reuse ``other``'s check (same design to 1e-6 of the box)."""
+        if other._v is not None:
+            self._v = other._v
+
+
+def _beats_worst(a: _Candidate, b: _Candidate) -> bool:
+    """Screened worst case of ``a`` below ``b``'s by more than ``SELECTION_RESOLUTION_PER_S``.
+
+    Lower bounds of a's screened worst case decide first without a screening: its sampled worst
+    and its growth at b's ``PROBE_POINTS`` worst screened points (an exact LAPACK value at each).
+    Starts converging to (nearly) the same optimum are settled this way.
+    """
+    bar = b.v.worst_case_growth_rate - SELECTION_RESOLUTION_PER_S
+    if a.scenario_worst >= bar:
+        return False
+    top = np.argsort(b.v.dense_growth)[-PROBE_POINTS:]
+    probe = float(a.clock.lapack(a.s.ev.growth, a.sol.x, b.v.dense.subset(top)).max())
+    if probe >= bar:
+        return False
+    return a.v.worst_case_growth_rate < bar
+
+
+def _better(objective: str, a: _Candidate, b: _Candidate | None, space: DesignSpace, limit: float) -> bool:
+    """Is ``a`` better than ``b``? Dense checks only where the lower bounds cannot decide."""
+    if b is None:
+        return True
+    if objective == "min_max_growth":
+        return _beats_worst(a, b)
+    mass = space.kind_index("mass_ratio")
+    fa, fb = a.scenario_worst <= limit, b.scenario_worst <= limit
+    if fa != fb:
+        return fa
+    if fa:
+        return float(a.sol.x[mass].sum()) < float(b.sol.x[mass].sum())
+    return _beats_worst(a, b)
+
+
+def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions, clock: Clock,
+              witness: bool = False):
+    """Multi-start, then the exchange loop on the winner. Returns (solution, verification, scen,
+    rounds, multistart log); IPOPT and LAPACK times go into ``clock``. ``witness``: the multi-start
+    and the loop stop as soon as a fully verified worst case meets -margin (min_mass only needs a
+    feasible start; infeasibility is still decided by a complete min-max run)."""
+    spec = s.spec
+    margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
+    limit = -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
+    best: _Candidate | None = None
+    cands: list[_Candidate] = []
+    width = s.space.upper - s.space.lower + 1e-300
+    for k, x0 in progress(enumerate(x_starts), f"multi-start {objective}", options, total=len(x_starts)):
+        sol = s.problem.solve(s.scenarios, objective, x0, margin_per_s=margin)
+        clock.ipopt += sol.time_s
+        c = _Candidate(s, sol, clock)
+        # Starts that converge to an already verified design reuse its verification.
+        for other in cands:
+            if np.max(np.abs(other.sol.x - sol.x) / width) < 1e-6:
+                c.share(other)
+                break
+        cands.append(c)
+        if _better(objective, c, best, s.space, limit):
+            best = c
+        status(f"  start {k + 1}/{len(x_starts)}: {sol.status}, sampled worst {c.scenario_worst:.4f} 1/s", options)
+        if witness and c.scenario_worst <= limit and solver_ok(sol) and c.full_check().worst_case_growth_rate <= limit:
+            best = c  # a verified feasible design is all a witness needs: the other starts cannot matter
+            status("  feasible witness verified on the full dense grid: remaining starts skipped", options)
+            break
+    v = best.v  # the winner is always screened (the exchange loop needs its worst dense point)
+    log = [{"start": [float(a) for a in x0], "status": c.sol.status, "iterations": c.sol.iterations,
+            "x": [float(a) for a in c.sol.x], "sampled_worst_per_s": c.scenario_worst,
+            # None: screening skipped, since lower bounds of its worst case could not beat the winner
+            "screened_worst_per_s": c.v.worst_case_growth_rate if c.checked else None}
+           for x0, c in zip(x_starts, cands)]
+    sol = best.sol
+    scen, rounds = s.scenarios, 0
+    while True:
+        # Stopping needs an upper bound of the dense worst case: a screening only proves a gap.
+        stop = (converged(v, spec) or rounds >= spec.verification.max_exchange_rounds
+                or (witness and v.worst_case_growth_rate <= limit))
+        if stop and not v.complete:
+            v = clock.lapack(s.verify, sol.x, scen)
+            continue
+        if stop:
+            break
+        i = v.dense_index
+        add = point_scenarios(s.host, v.dense.axis_names, v.dense.uncertain[i], v.dense.tolerance_factors[i])
+        scen = scen.concat(add)
+        rounds += 1
+        sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
+        clock.ipopt += sol.time_s
+        # The worst case usually moves to a neighbour of the last one: probe the last check's worst
+        # points first; a gap there already justifies the next exchange, else (loop top) check in full.
+        top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
+        v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top))
+        status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap at the probed points {v.gap:.2e} 1/s", options)
+    return sol, v, scen, rounds, log

@@ -1,0 +1,71 @@
+"""Starting designs: spread over the box and ranked by a LAPACK screening of it."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.stats import qmc
+
+from .setup import Setup
+from .space import DesignSpace
+
+SCREEN_GRID_MAX = 243  # start screening: full grid up to 3^5 / 5^3 designs (one TMD: 125)
+SCREEN_HALTON = 256  # else this many Halton designs
+
+
+def starts(space: DesignSpace, count: int, seed: int = 0) -> np.ndarray:
+    """``count`` starting designs: the box centre, then scrambled Halton points (fixed seed)."""
+    free = np.flatnonzero(space.free)
+    out = [space.center()]
+    if count > 1 and free.size:
+        u = qmc.Halton(d=free.size, seed=seed).random(count - 1)
+        for row in u:
+            x = space.center()
+            x[free] = space.lower[free] + (space.upper[free] - space.lower[free]) * row
+            out.append(x)
+    return np.array(out[:count])
+
+
+def screened_starts(s: Setup, count: int, objective: str, per_axis: int = 5, min_distance: float = 0.3,
+                    seed: int = 0, cache: dict | None = None) -> np.ndarray:
+    """``count`` starts spread over the box and ranked by a cheap LAPACK screening.
+
+    Candidates: a ``per_axis`` uniform grid (cell centres) plus Halton points, or only
+    ``SCREEN_HALTON`` Halton points where the grid would exceed ``SCREEN_GRID_MAX``; score: worst case
+    over the drift samples at the nominal tolerance corner (min_mass: mass plus an exact penalty).
+    Picked greedily, best first, at least ``min_distance`` apart in the unit box, so the starts
+    stay spread (different basins) but none wastes IPOPT iterations in a hopeless corner.
+    ``cache`` (one design call's dict) shares the LAPACK screening between the objectives.
+    """
+    space = s.space
+    free = np.flatnonzero(space.free)
+    if free.size == 0:
+        return space.center()[None]
+    lo, span = space.lower[free], space.upper[free] - space.lower[free]
+    if per_axis**free.size <= SCREEN_GRID_MAX:
+        g = (np.arange(per_axis) + 0.5) / per_axis
+        U = np.stack(np.meshgrid(*[g] * free.size, indexing="ij"), axis=-1).reshape(-1, free.size)
+        U = np.vstack([U, qmc.Halton(d=free.size, seed=seed).random(max(count, 8))])
+    else:  # a full grid would explode with the TMD count (5^9 designs for 3 TMDs): Halton only
+        U = qmc.Halton(d=free.size, seed=seed).random(max(count, SCREEN_HALTON))
+    X = space.expand(lo + span * U)
+    nominal = np.all(s.scenarios.tolerance_factors == 1.0, axis=1)
+    sub = s.scenarios.subset(np.flatnonzero(nominal)) if nominal.any() else s.scenarios
+    key = ("screening", count, per_axis, seed)
+    if cache is not None and key in cache:
+        worst = cache[key]
+    else:
+        worst = s.ev.worst(X, sub)
+        if cache is not None:
+            cache[key] = worst
+    if objective == "min_mass":
+        m = space.kind_index("mass_ratio")
+        score = X[:, m].sum(axis=1) / space.upper[m].sum() + np.maximum(worst + s.spec.margin_per_s, 0.0)
+    else:
+        score = worst
+    picked: list[int] = []
+    for i in np.argsort(score):
+        if all(np.linalg.norm(U[i] - U[j]) >= min_distance for j in picked):
+            picked.append(int(i))
+        if len(picked) == count:
+            break
+    return X[picked]
