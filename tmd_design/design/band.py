@@ -14,24 +14,35 @@ Non-smoothness, on purpose:
 * crossing eigenvalues: every band eigenvalue carries its own constraint, so where two cross
   (a kink of the spectral abscissa) both are constraints with their own smooth gradient; the rows
   are ordered by real part, so at a crossing two rows exchange their functions, never a value;
-* coalescing pairs (a nearly defective pair, where the derivatives of the members blow up like
-  1 / separation): two band eigenvalues closer than ``cluster_gap`` x omega_ref are one cluster,
-  described by its mean m and q = ((l_a - l_b) / 2)^2, both smooth through the coalescence. Both
-  members have Re <= t iff h = t - Re m >= 0 and 4 h^2 (h^2 - Re q) - (Im q)^2 >= 0 (the Hurwitz
-  condition of the shifted pair), two smooth constraints in place of the two members' rows.
+* coalescing pairs: where two band eigenvalues merge (a nearly defective pair, whose members'
+  derivatives blow up like 1 / separation) the feasible set of the epigraph has a cusp and IPOPT
+  stalls (measured: 500 iterations, 6 % short of the optimum, on a TMD whose optimum is the
+  exceptional point). A solve that did not succeed, or that ends with two active band eigenvalues
+  closer than ``cluster_gap`` x omega_ref, is therefore polished by the lifted band formulation
+  (:mod:`.lifted_band`: the band polynomial matched by lifted quadratic factors, regular at a
+  coalescence) on its near-active scenarios, from its answer; the better of the two by LAPACK on
+  every scenario is returned.
 """
 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import casadi as ca
 import numpy as np
 
-from .eigen_band import band, pair_invariants
+from .eigen_band import band
 from .formulation import OBJECTIVES, SUCCESS, FormulationOptions, NLPSolution
+from .lifted_band import LiftedBandProblem
 from .scenarios import DESIGN_VARIABLES, ScenarioSet
 from .verify import Evaluator
+
+
+POLISH_SCENARIOS = 16  # most scenarios the lifted polish carries
+# A band solve that has not converged by then is stalling at a coalescence (measured: the band
+# NLP converges in 15-65 iterations elsewhere): the lifted polish takes over.
+BAND_MAX_ITER = 150
 
 
 class _BandModel:
@@ -52,35 +63,20 @@ class _BandModel:
         return self._band
 
     def rows(self, w: np.ndarray, jacobian: bool):
-        """(g, dg/dw) with g <= 0 feasible; w = [u, z]."""
+        """(g, dg/dw) with g <= 0 feasible; w = [u, z]: g = Re lambda / sigma_scale - z per slot."""
         p = self.p
         nu = p.free.size
-        u, z = w[:nu], float(w[nu])
-        b = self._at(u)
+        b = self._at(w[:nu])
         sig = p.options.sigma_scale_per_s
-        span = p.span
-        lam, dlam = b.eigenvalues, b.derivatives[:, :, p.free] * span  # per unit of u
+        lam = b.eigenvalues
         S, K = lam.shape
-        g = lam.real / sig - z
+        g = lam.real / sig - float(w[nu])
+        if not jacobian:
+            return g.ravel(), None
         J = np.zeros((S, K, nu + 1))
-        J[:, :, :nu] = dlam.real / sig
+        J[:, :, :nu] = (b.derivatives[:, :, p.free] * p.span).real / sig
         J[:, :, nu] = -1.0
-        for s, a in zip(*np.nonzero(b.partner > np.arange(K)[None, :])):
-            self._cluster(g, J, s, a, b.partner[s, a], lam, dlam, z, sig, nu)
-        return g.ravel(), (J.reshape(S * K, nu + 1) if jacobian else None)
-
-    @staticmethod
-    def _cluster(g, J, s, a, c, lam, dlam, z, sig, nu) -> None:
-        """Rows a, c of scenario s: the pair's Hurwitz conditions (see the module docstring)."""
-        m, q, dm, dq = pair_invariants(lam[s, a], lam[s, c], dlam[s, a], dlam[s, c])
-        eta, xi, dxi = z - m.real / sig, q / sig**2, dq / sig**2
-        deta = -dm.real / sig
-        F = 4 * eta**2 * (eta**2 - xi.real) - xi.imag**2
-        dF_deta = 16 * eta**3 - 8 * eta * xi.real
-        g[s, a], g[s, c] = -eta, -F
-        J[s, a, :nu], J[s, a, nu] = -deta, -1.0
-        J[s, c, :nu] = -(dF_deta * deta - 4 * eta**2 * dxi.real - 2 * xi.imag * dxi.imag)
-        J[s, c, nu] = -dF_deta
+        return g.ravel(), J.reshape(S * K, nu + 1)
 
 
 class _Constraints(ca.Callback):
@@ -177,14 +173,47 @@ class BandProblem:
         g = _Constraints(model, nu + 1, n_g)
         o = self.options
         opts = {"print_time": False, "ipopt": {
-            "print_level": 0, "sb": "yes", "max_iter": o.max_iter, "tol": o.tol, "acceptable_tol": o.acceptable_tol,
-            "constr_viol_tol": o.feasibility_tol, "hessian_approximation": "limited-memory",
-            "mu_strategy": o.mu_strategy}}
+            "print_level": 0, "sb": "yes", "max_iter": min(o.max_iter, BAND_MAX_ITER), "tol": o.tol,
+            "acceptable_tol": o.acceptable_tol, "constr_viol_tol": o.feasibility_tol,
+            "hessian_approximation": "limited-memory", "mu_strategy": o.mu_strategy}}
         return ca.nlpsol("tmd_band", "ipopt", {"x": W, "f": self._objective(W, objective), "g": g(W)}, opts), g
 
     def solve(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
               warm: NLPSolution | None = None) -> NLPSolution:
-        """One IPOPT solve on ``scen`` from design ``x0`` (``warm``: start from its epigraph value)."""
+        """The band solve, polished by the lifted band where it stalled or ends at a coalescence."""
+        first = self.solve_band(scen, objective, x0, margin_per_s, warm)
+        active = self._near_active(scen, first)
+        if first.success and not self._coalescing(scen.subset(active), first.x):
+            return first
+        lifted = LiftedBandProblem(self.ev, self.options, self.band_size)
+        polished = lifted.solve(scen.subset(active), objective, first.x, margin_per_s, warm=first)
+        return self._better(scen, objective, margin_per_s, first, polished)
+
+    def _near_active(self, scen: ScenarioSet, sol: NLPSolution, count: int = POLISH_SCENARIOS) -> np.ndarray:
+        """The scenarios whose spectral abscissa at ``sol`` is within ``sigma_scale`` of the worst."""
+        g = self.ev.growth(sol.x, scen)[0]
+        order = np.argsort(-g)[:count]
+        return np.sort(order[g[order] >= g[order[0]] - self.options.sigma_scale_per_s])
+
+    def _coalescing(self, scen: ScenarioSet, x: np.ndarray) -> bool:
+        return bool(np.any(band(self.ev, x, scen, self.band_size, self.cluster_gap).partner[:, :2] >= 0))
+
+    def _better(self, scen, objective, margin_per_s, a: NLPSolution, b: NLPSolution) -> NLPSolution:
+        """Of two solutions, the better by LAPACK on every scenario (min_mass: feasible, then lighter);
+        iterations and time add up, since both were spent."""
+        wa, wb = (float(self.ev.worst(s.x, scen)[0]) for s in (a, b))
+        if objective == "min_max_growth":
+            pick = b if wb < wa - 1e-9 else a
+        else:
+            ok = [w <= -margin_per_s + 1e-9 for w in (wa, wb)]
+            mass = self.space.kind_index("mass_ratio")
+            pick = b if (ok[1] and (not ok[0] or b.x[mass].sum() < a.x[mass].sum() - 1e-12)) else a
+        return replace(pick, iterations=a.iterations + b.iterations, time_s=a.time_s + b.time_s,
+                       n_scenarios=len(scen))
+
+    def solve_band(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
+                   warm: NLPSolution | None = None) -> NLPSolution:
+        """One IPOPT solve of the band NLP on ``scen`` from design ``x0`` (``warm``: its epigraph value)."""
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
         sig = self.options.sigma_scale_per_s

@@ -1,0 +1,118 @@
+"""The band formulation: eigenvalue derivatives, the lifted band polynomial, an optimum at a
+coalescence, and the band designer against the factor designer."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tmd_design.design import design_tmd
+from tmd_design.design.eigen_band import band
+from tmd_design.design.formulation import char_poly_function
+from tmd_design.design.lifted_band import band_coefficients
+from tmd_design.design.setup import setup
+from tmd_design.models import matrix_model
+from tmd_design.progress import RunOptions
+from tmd_design.seed_study.hosts import shipped_model
+from tmd_design.spec.design import DesignSpec
+
+QUIET = RunOptions(quiet=True)
+
+
+@pytest.fixture(scope="module")
+def moan():
+    """The calibrated 260 Hz host with one TMD on y, 5 drift samples x 5 tolerance corners."""
+    return setup(shipped_model("brake_moan_260hz"), DesignSpec(uncertain=[{"range": (0.7, 1.3), "samples": 5}]))
+
+
+def _fd(fun, x: np.ndarray, h: float = 1e-7) -> np.ndarray:
+    cols = []
+    for k in range(x.size):
+        e = np.zeros_like(x)
+        e[k] = h
+        cols.append((fun(x + e) - fun(x - e)) / (2 * h))
+    return np.stack(cols, axis=-1)
+
+
+def test_eigenvalue_derivatives_from_left_and_right_vectors_match_finite_differences(moan):
+    # d lambda = -z (lambda^2 dM + lambda dD + dK) q against central differences (h = 1e-7 in the
+    # ratios): agreement to 1e-6 relative, far below the 1e-4 that would hurt IPOPT.
+    x = np.array([0.07, 0.9, 0.1])
+    b = band(moan.ev, x, moan.scenarios, 3)
+    fd = _fd(lambda y: band(moan.ev, y, moan.scenarios, 3).eigenvalues, x)
+    np.testing.assert_allclose(b.derivatives, fd, rtol=1e-6, atol=1e-6 * np.abs(fd).max())
+
+
+def test_band_polynomial_of_the_whole_spectrum_is_the_characteristic_polynomial(moan):
+    # With the band the whole spectrum (3 pairs for 2 host DOFs + 1 TMD) the band polynomial is the
+    # characteristic polynomial the factor form builds symbolically (independent path, CasADi det).
+    x = np.array([0.07, 0.9, 0.1])
+    b = band(moan.ev, x, moan.scenarios, 3)
+    a, _ = band_coefficients(b.eigenvalues, b.derivatives, moan.space.omega_ref_rad_per_s)
+    f = char_poly_function(moan.host, moan.space)
+    for s in range(len(moan.scenarios)):
+        xe = x * moan.scenarios.tolerance_factors[s]
+        exact = np.array(f(xe, moan.scenarios.host_parameters[s])).ravel()
+        np.testing.assert_allclose(a[s], exact, rtol=1e-9, atol=1e-12)
+
+
+def test_band_coefficient_derivatives_match_finite_differences(moan):
+    x = np.array([0.07, 0.9, 0.1])
+    w = moan.space.omega_ref_rad_per_s
+
+    def coefficients(y):
+        b = band(moan.ev, y, moan.scenarios, 3)
+        return band_coefficients(b.eigenvalues, b.derivatives, w)[0]
+
+    b = band(moan.ev, x, moan.scenarios, 3)
+    _, da = band_coefficients(b.eigenvalues, b.derivatives, w)
+    np.testing.assert_allclose(da, _fd(coefficients, x), rtol=1e-6, atol=1e-7)
+
+
+def test_the_optimum_at_a_coalescence_is_found_by_the_band_designer():
+    # An undamped 1-DOF host (omega0 = 2 pi 10 rad/s) with a TMD of mass ratio mu: max Re lambda is
+    # minimised at the exceptional point, where the two pairs coalesce into a double pair: tuning
+    # 1 / (1 + mu), damping sqrt(mu / (1 + mu)), max Re lambda = -sqrt(mu / (1 + mu)) omega0 / 2
+    # (Krenk, J. Appl. Mech. 72 (2005) 936; there the characteristic polynomial is a perfect square).
+    # The epigraph on the eigenvalues has a cusp there; the lifted polish must reach it.
+    w0, mu = 2 * np.pi * 10.0, 0.05
+    host = matrix_model(np.eye(1), np.zeros((1, 1)), np.array([[w0**2]]), np.zeros((1, 1)), dof_names=["q"])
+    spec = DesignSpec(reference_frequency_hz=10.0, uncertain=[], baselines={"enabled": False},
+                      tmds=[{"name": "t", "dof": "q", "mass_ratio": mu, "tuning_ratio": (0.8, 1.2),
+                             "damping_ratio": (0.05, 0.5)}],
+                      tolerances={"as_scenarios": False, "tuning_ratio": 0.0, "damping_ratio": 0.0},
+                      solver={"formulation": "band"})
+    r = design_tmd(host, spec, QUIET)
+    exact = -0.5 * np.sqrt(mu / (1 + mu)) * w0
+    assert r.verified and r.worst_case_growth_rate == pytest.approx(exact, rel=1e-6)
+    # the optimum is a coalescence: the two band eigenvalues of the design are (nearly) equal
+    b = band(setup(host, spec).ev, r.x, setup(host, spec).scenarios, 2)
+    assert abs(b.eigenvalues[0, 0] - b.eigenvalues[0, 1]) < 1e-3 * w0
+    np.testing.assert_allclose(r.x[1:], [1 / (1 + mu), np.sqrt(mu / (1 + mu))], rtol=1e-3)
+
+
+@pytest.mark.parametrize("objective", ["min_max_growth", "min_mass"])
+def test_band_and_factor_designers_agree_on_the_shipped_host(objective):
+    # Same problem, two formulations: the same verified optimum (the factor form is the reference
+    # on this 2-DOF host: exact Hessian, tested against differential evolution in test_design.py).
+    host = shipped_model("brake_moan_260hz")
+    base = dict(objective=objective, margin_per_s=1.0, multistart=2, baselines={"enabled": False},
+                uncertain=[{"range": (0.7, 1.3), "samples": 11}])
+    rf = design_tmd(host, DesignSpec(**base, solver={"formulation": "factor"}), QUIET)
+    rb = design_tmd(host, DesignSpec(**base, solver={"formulation": "band"}), QUIET)
+    assert rf.verified and rb.verified
+    assert rb.worst_case_growth_rate == pytest.approx(rf.worst_case_growth_rate, abs=1e-4)
+    np.testing.assert_allclose(rb.x, rf.x, rtol=1e-3)
+
+
+def test_auto_formulation_follows_the_host_size():
+    from tmd_design.design.band import BandProblem
+    from tmd_design.design.formulation import EpigraphProblem
+
+    small = setup(shipped_model("brake_moan_260hz"), DesignSpec(uncertain=[{"range": (0.7, 1.3), "samples": 3}]))
+    n = 6
+    K = np.diag(np.full(n, 1e6)) + np.diag(np.full(n - 1, -1e5), 1) + np.diag(np.full(n - 1, -1e5), -1)
+    large = setup(matrix_model(np.eye(n), np.eye(n), K, np.zeros((n, n))),
+                  DesignSpec(reference_frequency_hz=160.0, tmds=[{"dof": "q1"}],
+                             uncertain=[{"range": (0.9, 1.1), "samples": 3}]))
+    assert isinstance(small.problem, EpigraphProblem) and isinstance(large.problem, BandProblem)
