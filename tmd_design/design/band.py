@@ -35,7 +35,8 @@ import numpy as np
 from .eigen_band import band
 from .formulation import OBJECTIVES, SUCCESS, FormulationOptions, NLPSolution
 from .lifted_band import LiftedBandProblem
-from .scenarios import DESIGN_VARIABLES, ScenarioSet
+from .scenarios import ScenarioSet
+from .unitbox import UnitBox
 from .verify import Evaluator
 
 
@@ -141,31 +142,9 @@ class BandProblem:
         n_upper = ev.host.n_dof + ev.space.n_tmd
         self.band_size = min(n_upper, band_size or ev.space.n_tmd + 2)
         self.cluster_gap = cluster_gap
-        self.free = np.flatnonzero(self.space.free)
-        self.lo, self.span = self.space.lower[self.free], (self.space.upper - self.space.lower)[self.free]
-
-    def to_unit(self, x: np.ndarray) -> np.ndarray:
-        return (np.asarray(x, dtype=float)[self.free] - self.lo) / self.span
-
-    def from_unit(self, u: np.ndarray) -> np.ndarray:
-        x = self.space.lower.copy()
-        x[self.free] = self.lo + self.span * np.clip(u, 0.0, 1.0)
-        return x
-
-    def _objective(self, W: ca.MX, objective: str) -> ca.MX:
-        """Same objectives and tie-break as the factor form (see FormulationOptions)."""
-        nu, reg = self.free.size, self.options.regularisation
-        U, Z = W[:nu], W[nu]
-        kinds = [DESIGN_VARIABLES[i % 3] for i in self.free]
-        if objective == "min_max_growth":
-            tie = [U[k] for k, kind in enumerate(kinds) if kind in ("mass_ratio", "damping_ratio")]
-            return Z + reg * (ca.sum1(ca.vertcat(*tie)) if tie else 0)
-        xs = [ca.MX(float(v)) for v in self.space.lower]
-        for k, i in enumerate(self.free):
-            xs[i] = self.lo[k] + self.span[k] * U[k]
-        mass_idx = self.space.kind_index("mass_ratio")
-        mass = sum(xs[i] for i in mass_idx)
-        return mass / float(np.sum(self.space.upper[mass_idx])) + reg * Z
+        self.box = UnitBox(self.space)
+        self.free, self.span = self.box.free, self.box.span
+        self.to_unit, self.from_unit = self.box.to_unit, self.box.from_unit
 
     def _solver(self, model: _BandModel, objective: str, n_g: int):
         nu = self.free.size
@@ -176,7 +155,7 @@ class BandProblem:
             "print_level": 0, "sb": "yes", "max_iter": min(o.max_iter, BAND_MAX_ITER), "tol": o.tol,
             "acceptable_tol": o.acceptable_tol, "constr_viol_tol": o.feasibility_tol,
             "hessian_approximation": "limited-memory", "mu_strategy": o.mu_strategy}}
-        return ca.nlpsol("tmd_band", "ipopt", {"x": W, "f": self._objective(W, objective), "g": g(W)}, opts), g
+        return ca.nlpsol("tmd_band", "ipopt", {"x": W, "f": self.box.objective(W[:nu], W[nu], objective, o.regularisation), "g": g(W)}, opts), g
 
     def solve(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
               warm: NLPSolution | None = None) -> NLPSolution:

@@ -27,7 +27,8 @@ import numpy as np
 
 from .eigen_band import band
 from .formulation import OBJECTIVES, SUCCESS, FormulationOptions, NLPSolution, _product_coefficients, from_shifted, to_shifted
-from .scenarios import DESIGN_VARIABLES, ScenarioSet
+from .scenarios import ScenarioSet
+from .unitbox import UnitBox
 from .verify import Evaluator
 
 
@@ -136,17 +137,10 @@ class LiftedBandProblem:
                  band_size: int | None = None) -> None:
         self.ev, self.options, self.space = ev, options, ev.space
         self.band_size = min(ev.host.n_dof + ev.space.n_tmd, band_size or ev.space.n_tmd + 2)
-        self.free = np.flatnonzero(self.space.free)
-        self.lo, self.span = self.space.lower[self.free], (self.space.upper - self.space.lower)[self.free]
+        self.box = UnitBox(self.space)
+        self.free, self.span = self.box.free, self.box.span
+        self.to_unit, self.from_unit = self.box.to_unit, self.box.from_unit
         self.s_t = options.sigma_scale_per_s / self.space.omega_ref_rad_per_s
-
-    def to_unit(self, x: np.ndarray) -> np.ndarray:
-        return (np.asarray(x, dtype=float)[self.free] - self.lo) / self.span
-
-    def from_unit(self, u: np.ndarray) -> np.ndarray:
-        x = self.space.lower.copy()
-        x[self.free] = self.lo + self.span * np.clip(u, 0.0, 1.0)
-        return x
 
     def _scenario_rows(self) -> ca.Function:
         """Product coefficients of one scenario's K shifted factors (z, F) -> 2K lower coefficients."""
@@ -155,18 +149,6 @@ class LiftedBandProblem:
         beta, c = from_shifted(F[:K], F[K:], z, s2)
         prod = _product_coefficients([2.0 * self.s_t * beta[k] for k in range(K)], [c[k] for k in range(K)])
         return ca.Function("band_factors", [z, F], [ca.vertcat(*prod[: 2 * K])])
-
-    def _objective(self, U, Z, objective: str):
-        reg, nu = self.options.regularisation, self.free.size
-        kinds = [DESIGN_VARIABLES[i % 3] for i in self.free]
-        if objective == "min_max_growth":
-            tie = [U[k] for k, kind in enumerate(kinds) if kind in ("mass_ratio", "damping_ratio")]
-            return Z + reg * (ca.sum1(ca.vertcat(*tie)) if tie else 0)
-        xs = [ca.MX(float(v)) for v in self.space.lower]
-        for k, i in enumerate(self.free):
-            xs[i] = self.lo[k] + self.span[k] * U[k]
-        mass_idx = self.space.kind_index("mass_ratio")
-        return sum(xs[i] for i in mass_idx) / float(np.sum(self.space.upper[mass_idx])) + reg * Z
 
     def _guess(self, coef: _Coefficients, u0: np.ndarray) -> tuple[np.ndarray, float]:
         """Unshifted factor unknowns (S, 2K) from the LAPACK band at u0, and the worst growth [1/s]."""
@@ -195,7 +177,7 @@ class LiftedBandProblem:
             "print_level": 0, "sb": "yes", "max_iter": o.max_iter, "tol": o.tol, "acceptable_tol": o.acceptable_tol,
             "constr_viol_tol": o.feasibility_tol, "hessian_approximation": "limited-memory",
             "mu_strategy": o.mu_strategy}}
-        solver = ca.nlpsol("tmd_lifted_band", "ipopt", {"x": W, "f": self._objective(U, Z, objective), "g": g}, opts)
+        solver = ca.nlpsol("tmd_lifted_band", "ipopt", {"x": W, "f": self.box.objective(U, Z, objective, o.regularisation), "g": g}, opts)
         w0 = np.concatenate([u0, [z0], np.hstack([Bs, Cs]).ravel()])
         n_f = S * 2 * K
         t0 = time.perf_counter()
