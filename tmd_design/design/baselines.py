@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 from scipy.optimize import differential_evolution
@@ -114,6 +115,12 @@ def grid_pick(ev, X, worst, objective: str, margin_per_s: float) -> int:
     return int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
 
 
+def timed(fn, *args):
+    """(fn(*args), seconds): a baseline's shared part and what it cost."""
+    t0 = time.perf_counter()
+    return fn(*args), time.perf_counter() - t0
+
+
 def grid(
     ev: Evaluator,
     scen: ScenarioSet,
@@ -123,14 +130,20 @@ def grid(
     resolution: int,
     objective: str = "min_max_growth",
     margin_per_s: float = 0.0,
+    evaluated: tuple | None = None,
 ) -> BaselineResult:
-    """Brute-force grid over the free variables (``resolution`` points each, uniform)."""
+    """Brute-force grid over the free variables (``resolution`` points each, uniform).
+
+    ``evaluated`` ((X, worst), seconds) from :func:`grid_evaluate` lets the objectives share one
+    evaluation of the grid (its time counts in each baseline's time, as if run alone).
+    """
     t0 = time.perf_counter()
-    X, worst = grid_evaluate(ev, scen, resolution)
+    (X, worst), t_eval = evaluated if evaluated is not None else timed(grid_evaluate, ev, scen, resolution)
     best = int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
     name = "grid" if resolution is None else f"grid_{resolution}"
-    return _from_verification(name, ev, X[best], scen, axes, corners, counts, t0,
-                              {"resolution": int(resolution), "points": int(X.shape[0]), "scenarios": len(scen)})
+    r = _from_verification(name, ev, X[best], scen, axes, corners, counts, t0, {
+        "resolution": int(resolution), "points": int(X.shape[0]), "scenarios": len(scen)})
+    return replace(r, time_s=r.time_s + (t_eval if evaluated is not None else 0.0))
 
 
 def de(

@@ -9,6 +9,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from ..core import TMD
+from .optimality import Optimality
 from .space import DesignSpace
 
 
@@ -106,6 +107,7 @@ class DesignResult:
     reference_frequency_hz: float
     space: DesignSpace = field(repr=False, compare=False)
     curves: DesignCurves | None = field(default=None, repr=False, compare=False)
+    optimality: Optimality | None = None
 
     @property
     def tmds(self) -> tuple[TMD, ...]:

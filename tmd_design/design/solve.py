@@ -22,7 +22,8 @@ from .optimise import FEASIBILITY_SLACK_PER_S, Clock, converged, optimise, solve
 from .result import BaselineResult, DesignResult
 from .scenarios import ScenarioSet
 from .setup import Setup, setup
-from .starts import screened_starts
+from .optimality import assess, best_screened, better_start
+from .starts import screen_box, screened_starts
 from .verify import Verification, sensitivity
 
 __all__ = ["Designer", "design_tmd", "design_tmd_all", "run_baselines", "run_objective", "setup"]
@@ -60,77 +61,154 @@ def _result(s: Setup, objective: str, sol: NLPSolution, v: Verification, scen: S
     )
 
 
+def _recover(s: Setup, objective: str, found: tuple, candidates, options: RunOptions, clock: Clock) -> tuple:
+    """If a candidate (screened point or baseline, with its verified worst case) beats the found
+    design, optimise again from it and keep the better verified design (global search only)."""
+    sol, v = found[0], found[1]
+    if s.spec.search != "global":
+        return found
+    x0 = better_start(s, objective, sol.x, v.worst_case_growth_rate, candidates)
+    if x0 is None:
+        return found
+    status(f"  a screened point or baseline beats the design: restarting from {np.round(x0, 4).tolist()}", options)
+    again = optimise(s, objective, x0[None], options, clock)
+    better = better_start(s, objective, sol.x, v.worst_case_growth_rate,
+                          [(again[0].x, again[1].worst_case_growth_rate)]) is not None
+    chosen = again if better else found
+    return chosen[:4] + (found[4] + again[4],)
+
+
+def _screened(s: Setup, objective: str, screening, clock: Clock):
+    limit = -s.spec.margin_per_s + FEASIBILITY_SLACK_PER_S
+    return best_screened(s, screening, objective, limit, clock.lapack)
+
+
 def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignResult | None = None,
                   baselines: tuple[BaselineResult, ...] = (), report: bool = True, witness: bool = False,
-                  cache: dict | None = None) -> DesignResult:
+                  cache: dict | None = None, extra_starts: np.ndarray | None = None) -> DesignResult:
     """One objective on a prepared setup (``minmax``: an available min-max result to start from;
     without it, min_mass runs the min-max optimisation first and counts its time in its own).
 
-    ``report=False`` skips the sensitivity report and ``witness=True`` lets the min-max exchange
-    loop stop once the verified worst case meets -margin: both for that internal prerequisite run,
-    which min_mass uses only as a feasibility witness and a start (it is never reported; a run
-    that ends unconverged above -margin still decides infeasibility as before). ``cache``: a dict
-    scoped to one design call (screening shared by the objectives), never across calls.
+    ``report=False`` skips the sensitivity report, the optimality record and ``witness=True`` lets
+    the min-max exchange loop stop once the verified worst case meets -margin: both for that
+    internal prerequisite run, which min_mass uses only as a feasibility witness and a start (it is
+    never reported; a run that ends unconverged above -margin still decides infeasibility as
+    before). ``cache``: a dict scoped to one design call (screening shared by the objectives).
+    ``extra_starts`` are tried first (e.g. a baseline that beat an earlier run).
     """
     t0 = time.perf_counter()
     spec = s.spec
     clock = Clock()
     cache = {} if cache is None else cache
+    screening = screen_box(s, spec.multistart, cache=cache) if s.space.free.any() else None
     x_starts = screened_starts(s, spec.multistart, objective, cache=cache)
+    if extra_starts is not None:
+        x_starts = np.vstack([extra_starts, x_starts])[: max(spec.multistart, len(extra_starts))]
     notes: list[str] = []
     if objective == "min_max_growth":
-        sol, v, scen, rounds, log = optimise(s, objective, x_starts, options, clock, witness)
+        found = optimise(s, objective, x_starts, options, clock, witness)
+        screened = _screened(s, objective, screening, clock) if report and screening is not None else None
+        if screened is not None:
+            found = _recover(s, objective, found, [(screened.x, screened.worst_case_growth_rate)], options, clock)
+        sol, v, scen, rounds, log = found
         verified = converged(v, spec) and solver_ok(sol)
         if not verified:
             notes.append(f"not verified: status {sol.status}, dense-sampled gap {v.gap:.3g} 1/s")
-        return _result(s, objective, sol, v, scen, rounds, log, clock, t0, True, verified, notes, baselines, report)
+        r = _result(s, objective, sol, v, scen, rounds, log, clock, t0, True, verified, notes, baselines, report)
+        return _with_optimality(s, r, screening, screened, baselines) if report else r
     if minmax is None:
         minmax = run_objective(s, "min_max_growth", options, report=False, witness=True, cache=cache)
         clock.ipopt += minmax.solver_time_s
         clock.verification += minmax.verification_time_s
     limit = -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
     if minmax.worst_case_growth_rate > limit:
-        # No design in the box beats the min-max optimum: report the IPOPT verdict on min_mass too.
-        sol = s.problem.solve(s.scenarios, objective, minmax.x,
-                              margin_per_s=spec.margin_per_s + spec.solver.feasibility_backoff_per_s)
-        clock.ipopt += sol.time_s
-        notes.append(
-            f"infeasible: the best worst case in the box is {minmax.worst_case_growth_rate:.4f} 1/s "
-            f"(min-max optimum), above -margin = {-spec.margin_per_s:.4f} 1/s; IPOPT on min_mass: {sol.status}. "
-            "Reported design: the min-max optimum (best found)."
-        )
-        v = clock.lapack(s.verify, minmax.x, s.scenarios)
-        best = NLPSolution(minmax.x, sol.z, sol.growth_bound_per_s, sol.status, sol.success, sol.iterations,
-                           sol.time_s, sol.constraint_violation, sol.objective, sol.n_scenarios, sol.w)
-        return _result(s, objective, best, v, s.scenarios, 0, minmax.multistart, clock, t0, False, False,
-                       notes, baselines, report)
-    sol, v, scen, rounds, log = optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options, clock)
+        return _infeasible(s, objective, minmax, clock, t0, notes, baselines, report)
+    found = optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options, clock)
+    screened = _screened(s, objective, screening, clock) if report and screening is not None else None
+    if screened is not None:
+        found = _recover(s, objective, found, [(screened.x, screened.worst_case_growth_rate)], options, clock)
+    sol, v, scen, rounds, log = found
     feasible = v.worst_case_growth_rate <= limit
     verified = feasible and converged(v, spec) and solver_ok(sol)
     if not feasible:
         notes.append(f"verified worst case {v.worst_case_growth_rate:.4f} 1/s violates -margin {-spec.margin_per_s} 1/s")
-    return _result(s, objective, sol, v, scen, rounds, log, clock, t0, feasible, verified, notes, baselines, report)
+    r = _result(s, objective, sol, v, scen, rounds, log, clock, t0, feasible, verified, notes, baselines, report)
+    return _with_optimality(s, r, screening, screened, baselines) if report else r
 
 
-def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: RunOptions) -> tuple[BaselineResult, ...]:
-    """All baselines of the spec, verified like the optimum."""
+def _infeasible(s: Setup, objective: str, minmax: DesignResult, clock: Clock, t0: float, notes: list,
+                baselines, report: bool) -> DesignResult:
+    """No design in the box beats the min-max optimum: report the IPOPT verdict on min_mass too."""
+    spec = s.spec
+    sol = s.problem.solve(s.scenarios, objective, minmax.x,
+                          margin_per_s=spec.margin_per_s + spec.solver.feasibility_backoff_per_s)
+    clock.ipopt += sol.time_s
+    notes.append(
+        f"infeasible: the best worst case in the box is {minmax.worst_case_growth_rate:.4f} 1/s "
+        f"(min-max optimum), above -margin = {-spec.margin_per_s:.4f} 1/s; IPOPT on min_mass: {sol.status}. "
+        "Reported design: the min-max optimum (best found)."
+    )
+    v = clock.lapack(s.verify, minmax.x, s.scenarios)
+    best = replace(sol, x=minmax.x)
+    return _result(s, objective, best, v, s.scenarios, 0, minmax.multistart, clock, t0, False, False,
+                   notes, baselines, report)
+
+
+def _with_optimality(s: Setup, r: DesignResult, screening, screened, baselines) -> DesignResult:
+    opt = assess(s, r.objective, r.x, r.worst_case_growth_rate, screening, screened, baselines, r.multistart)
+    return replace(r, optimality=opt)
+
+
+def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: RunOptions,
+                  cache: dict | None = None) -> tuple[BaselineResult, ...]:
+    """All baselines of the spec, verified like the optimum. ``cache`` (one design call's dict)
+    shares what does not depend on the objective (no TMD, the seed's TMD, the grid's evaluation)."""
     spec, out = s.spec, []
     if not spec.baselines.enabled:
         return ()
+    cache = {} if cache is None else cache
     tol = spec.tolerances.relative() if spec.tolerances.as_scenarios else {}
+
+    def shared(key, make):
+        if key not in cache:
+            cache[key] = make()
+        return cache[key]
+
     status("  baselines: no TMD, seed TMD, Den Hartog", options)
-    out.append(bl.no_tmd(s.host, s.scenarios, s.axes, s.counts))
-    out.append(bl.seed_tmd(s.host, s.space, s.axes, tol, s.counts))
+    out.append(shared("no_tmd", lambda: bl.no_tmd(s.host, s.scenarios, s.axes, s.counts)))
+    out.append(shared("seed_tmd", lambda: bl.seed_tmd(s.host, s.space, s.axes, tol, s.counts)))
     out.append(bl.den_hartog(s.host, s.space, optimum_mass_ratio, s.axes, tol, s.counts))
     margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
     status(f"  baseline: grid {spec.baselines.grid_resolution} per variable", options)
-    out.append(bl.grid(s.ev, s.scenarios, s.axes, s.corners, s.counts, spec.baselines.grid_resolution, objective, margin))
+    res = spec.baselines.grid_resolution
+    evaluated = shared(("grid", res), lambda: bl.timed(bl.grid_evaluate, s.ev, s.scenarios, res))
+    out.append(bl.grid(s.ev, s.scenarios, s.axes, s.corners, s.counts, res, objective, margin, evaluated))
     if spec.baselines.differential_evolution:
         status("  baseline: differential_evolution", options)
         b = spec.baselines
         out.append(bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin, b.de_random_seed, b.de_popsize,
                          b.de_maxiter, b.de_tol, b.de_atol_per_s))
     return tuple(out)
+
+
+def _against_baselines(s: Setup, r: DesignResult, baselines: tuple[BaselineResult, ...], options: RunOptions,
+                       cache: dict, minmax: DesignResult | None) -> DesignResult:
+    """Attach the baselines; where one beats the design (global search), optimise again from it
+    and keep the better; the optimality record then includes every baseline."""
+    cands = [(b.x, b.worst_case_growth_rate) for b in baselines]
+    if s.spec.search == "global" and better_start(s, r.objective, r.x, r.worst_case_growth_rate, cands) is not None:
+        x0 = better_start(s, r.objective, r.x, r.worst_case_growth_rate, cands)
+        status(f"  a baseline beats the {r.objective} design: restarting from {np.round(x0, 4).tolist()}", options)
+        again = run_objective(s, r.objective, options, minmax=minmax, cache=cache, extra_starts=x0[None])
+        if better_start(s, r.objective, r.x, r.worst_case_growth_rate,
+                        [(again.x, again.worst_case_growth_rate)]) is not None:
+            r = replace(again, total_time_s=r.total_time_s + again.total_time_s,
+                        solver_time_s=r.solver_time_s + again.solver_time_s,
+                        verification_time_s=r.verification_time_s + again.verification_time_s)
+    screened = r.optimality.screened_best if r.optimality is not None else None
+    screening = screen_box(s, s.spec.multistart, cache=cache) if s.space.free.any() else None
+    opt = assess(s, r.objective, r.x, r.worst_case_growth_rate, screening, screened, baselines, r.multistart)
+    return replace(r, baselines=baselines, optimality=opt)
 
 
 class Designer:
@@ -196,9 +274,9 @@ def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = 
     for obj in order:
         status(f"design {obj}", options)
         r = run_objective(s, obj, options, minmax=results.get("min_max_growth"), cache=cache)
-        extra = {"setup_time_s": t_setup}
         if with_baselines:
-            extra["baselines"] = run_baselines(s, obj, r.total_mass_ratio, options)
-        r = replace(r, **extra)
+            r = _against_baselines(s, r, run_baselines(s, obj, r.total_mass_ratio, options, cache), options, cache,
+                                   results.get("min_max_growth"))
+        r = replace(r, setup_time_s=t_setup)
         results[obj] = replace(r, curves=design_curves(s, r)) if with_curves else r
     return tuple(results[o] for o in objectives)

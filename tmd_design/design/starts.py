@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.stats import qmc
 
@@ -25,21 +27,29 @@ def starts(space: DesignSpace, count: int, seed: int = 0) -> np.ndarray:
     return np.array(out[:count])
 
 
-def screened_starts(s: Setup, count: int, objective: str, per_axis: int = 5, min_distance: float = 0.3,
-                    seed: int = 0, cache: dict | None = None) -> np.ndarray:
-    """``count`` starts spread over the box and ranked by a cheap LAPACK screening.
+@dataclass(frozen=True)
+class BoxScreening:
+    """A space-filling set over the design box and a LAPACK lower bound of each point's worst case.
 
-    Candidates: a ``per_axis`` uniform grid (cell centres) plus Halton points, or only
-    ``SCREEN_HALTON`` Halton points where the grid would exceed ``SCREEN_GRID_MAX``; score: worst case
-    over the drift samples at the nominal tolerance corner (min_mass: mass plus an exact penalty).
-    Picked greedily, best first, at least ``min_distance`` apart in the unit box, so the starts
-    stay spread (different basins) but none wastes IPOPT iterations in a hopeless corner.
-    ``cache`` (one design call's dict) shares the LAPACK screening between the objectives.
+    ``U`` (N, n_free) in the unit box, ``X`` the designs; ``lower_bound_per_s`` is the worst case
+    over the drift samples at the nominal tolerance corner: exact LAPACK values on a subset of the
+    scenarios, so a lower bound of the point's worst case over every scenario.
     """
+
+    U: np.ndarray
+    X: np.ndarray
+    lower_bound_per_s: np.ndarray
+
+
+def screen_box(s: Setup, count: int, per_axis: int = 5, seed: int = 0, cache: dict | None = None) -> BoxScreening:
+    """A ``per_axis`` uniform grid (cell centres) plus Halton points, or only ``SCREEN_HALTON``
+    Halton points where the grid would exceed ``SCREEN_GRID_MAX``, screened by batched LAPACK.
+    ``cache`` (one design call's dict) shares it between the objectives."""
+    key = ("screening", count, per_axis, seed)
+    if cache is not None and key in cache:
+        return cache[key]
     space = s.space
     free = np.flatnonzero(space.free)
-    if free.size == 0:
-        return space.center()[None]
     lo, span = space.lower[free], space.upper[free] - space.lower[free]
     if per_axis**free.size <= SCREEN_GRID_MAX:
         g = (np.arange(per_axis) + 0.5) / per_axis
@@ -50,13 +60,25 @@ def screened_starts(s: Setup, count: int, objective: str, per_axis: int = 5, min
     X = space.expand(lo + span * U)
     nominal = np.all(s.scenarios.tolerance_factors == 1.0, axis=1)
     sub = s.scenarios.subset(np.flatnonzero(nominal)) if nominal.any() else s.scenarios
-    key = ("screening", count, per_axis, seed)
-    if cache is not None and key in cache:
-        worst = cache[key]
-    else:
-        worst = s.ev.worst(X, sub)
-        if cache is not None:
-            cache[key] = worst
+    out = BoxScreening(U, X, s.ev.worst(X, sub))
+    if cache is not None:
+        cache[key] = out
+    return out
+
+
+def screened_starts(s: Setup, count: int, objective: str, per_axis: int = 5, min_distance: float = 0.3,
+                    seed: int = 0, cache: dict | None = None) -> np.ndarray:
+    """``count`` starts spread over the box and ranked by the box screening (:func:`screen_box`).
+
+    Score: the screening's worst case (min_mass: mass plus an exact penalty). Picked greedily, best
+    first, at least ``min_distance`` apart in the unit box, so the starts stay spread (different
+    basins) but none wastes IPOPT iterations in a hopeless corner.
+    """
+    space = s.space
+    if not space.free.any():
+        return space.center()[None]
+    sc = screen_box(s, count, per_axis, seed, cache)
+    U, X, worst = sc.U, sc.X, sc.lower_bound_per_s
     if objective == "min_mass":
         m = space.kind_index("mass_ratio")
         score = X[:, m].sum(axis=1) / space.upper[m].sum() + np.maximum(worst + s.spec.margin_per_s, 0.0)

@@ -16,6 +16,24 @@ def baseline_summary(b) -> dict:
             "time_s": float(b.time_s), "variables": list(b.variables), "settings": dict(b.settings)}
 
 
+def optimality_summary(o) -> dict | None:
+    """The optimality record; gaps carry the objective's unit (1/s, or total mass ratio)."""
+    if o is None:
+        return None
+    sfx = "_per_s" if o.objective == "min_max_growth" else "_mass_ratio"
+    sb = o.screened_best
+    return {
+        "search": o.search, "passed": bool(o.passed), "reason": o.reason, "screened_points": int(o.screened_points),
+        "screened_best": None if sb is None else {
+            "x": [float(v) for v in sb.x], "worst_case_growth_rate_per_s": float(sb.worst_case_growth_rate),
+            "total_mass_ratio": float(sb.mass_ratio), "candidates_checked": int(sb.candidates_checked)},
+        f"gap_to_screened{sfx}": o.gap_to_screened,
+        f"gap_to_baselines{sfx}": dict(o.gap_to_baselines),
+        f"tolerance{sfx}": float(o.tolerance),
+        "starts": int(o.starts), "starts_agreeing": int(o.starts_agreeing),
+    }
+
+
 def objective_summary(r) -> dict:
     return {
         "objective": r.objective,
@@ -44,6 +62,7 @@ def objective_summary(r) -> dict:
         "n_dense": int(r.n_dense),
         "multistart": list(r.multistart),
         "baselines": {b.name: baseline_summary(b) for b in r.baselines},
+        "optimality": optimality_summary(r.optimality),
         "notes": list(r.notes),
     }
 
@@ -178,8 +197,27 @@ def _tables(r) -> list[str]:
     return lines
 
 
+def optimality_markdown(r) -> list[str]:
+    o = r.optimality
+    if o is None:
+        return []
+    unit = "1/s" if o.objective == "min_max_growth" else "total mass ratio"
+    what = "worst case" if o.objective == "min_max_growth" else "mass"
+    sb = o.screened_best
+    rows = [f"Optimality (separate from verification, which proves only the reported value): {o.screened_points} "
+            f"points of the design box screened by LAPACK; {o.starts_agreeing} of {o.starts} starts ended at this "
+            f"design. Gaps are this design's {what} minus the other's [{unit}]; positive means the other is "
+            f"better (tolerance {o.tolerance:.3g}).", "", "| compared with | gap |", "|---|---|"]
+    if sb is not None:
+        rows.append(f"| best screened point {[round(float(v), 4) for v in sb.x]} (verified) | {o.gap_to_screened:+.4g} |")
+    rows += [f"| baseline `{k}` | {v:+.4g} |" for k, v in o.gap_to_baselines.items()]
+    verdict = ("**passed**: no screened point or baseline is better" if o.passed and "beaten" not in o.reason
+               else f"**{'reported only (local search)' if o.passed else 'FAILED'}**: {o.reason}")
+    return rows + ["", f"Optimality check {verdict}."]
+
+
 def objective_markdown(r, figures) -> str:
-    lines = [f"### Robust TMD design: `{r.objective}`", "", _headline(r), "", *_tables(r)]
+    lines = [f"### Robust TMD design: `{r.objective}`", "", _headline(r), "", *_tables(r), "", *optimality_markdown(r)]
     lines += [x for n in r.notes for x in ("", f"- {n}")]
     c = r.curves
     if c is not None and c.drift:
