@@ -89,7 +89,7 @@ def bench_case(name: str, model, w: float, iv: tuple[float, float], repeats: int
         "certified": dec.certified,
         "reason": dec.reason,
         "certified_decay_rate_1_per_s": dec.decay_rate_per_s,
-        "rejected_decay_rate_1_per_s": dec.upper_bound_per_s,
+        "rejected_decay_rate_1_per_s": dec.rejected_per_s,
         "bisection_iterations": dec.iterations,
         "grid_decay_rate_1_per_s": grid.decay_rate_per_s,
         "grid_worst_r": grid.worst_r,

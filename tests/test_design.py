@@ -446,3 +446,26 @@ def test_design_study_is_plain_data_and_its_report_draws_only(high, tmp_path):
             name = f"design_{obj}_{fig}.png"
             assert (tmp_path / name).stat().st_size > 10_000
             assert f"(figures/{name})" in text
+
+
+def test_verified_worst_case_is_refined_between_grid_points_and_the_certificate_brackets_it(high):
+    # Seed-ratio calibration, no tolerance corners, min_mass at margin 0 (issue 16 item 6): on the
+    # 2001-point grid alone the worst case read -0.0019815 1/s at r = 0.732698, while the growth
+    # curve peaks at -0.0019520 1/s near r = 0.732631 between two grid points. The refined value
+    # is a LAPACK value at the refined r; the frozen-time certificate's bracket must contain it.
+    import math
+
+    from tmd_design.certificates.study import run_certificates
+    from tmd_design.models import with_tmds
+    from tmd_design.spec.certificates import CertificatesSpec
+
+    spec = DesignSpec(objective="min_mass", margin_per_s=0.0, tolerances={"as_scenarios": False},
+                      baselines={"enabled": False})
+    r = design_tmd(high, spec, QUIET)
+    assert r.worst_case_growth_rate == pytest.approx(-0.0019520, abs=2e-7)
+    assert r.worst_case_at["ky_drift"] == pytest.approx(0.732631, abs=2e-6)
+    c = run_certificates(with_tmds(high, list(r.tmds)), CertificatesSpec(lmi={"enabled": False}), None,
+                         2 * math.pi * 260.0, QUIET).frozen
+    # (1e-9 1/s: two LAPACK evaluations of the same point, SI against nondimensional, differ by 2e-12)
+    assert c.certified and c.decay_rate_per_s <= -r.worst_case_growth_rate <= c.upper_bound_per_s + 1e-9
+    assert c.upper_bound_at_r == pytest.approx(0.732631, abs=2e-6)

@@ -20,6 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from scipy.optimize import minimize_scalar
 
 from ..core import Drift
 from ..models.base import SymbolicModel
@@ -196,7 +197,8 @@ def decay_rate_bisection(prepared: PreparedInterval, rtol: float = 1e-7) -> Deca
             certified=False, decay_rate_per_s=None, upper_bound_per_s=None, iterations=1,
             reason=f"not stable on the whole interval: {first.reason}", certificate=first, **base,
         )
-    lo, hi = 0.0, -prepared.point_abscissa  # no beta above the point's own decay rate can pass
+    r_worst, a_worst = worst_point(prepared.family, prepared.interval)
+    lo, hi = 0.0, -a_worst  # no beta above a point's own decay rate can pass
     best, it = first, 1
     while hi - lo > rtol * hi and it < 200:
         mid = 0.5 * (lo + hi)
@@ -206,10 +208,37 @@ def decay_rate_bisection(prepared: PreparedInterval, rtol: float = 1e-7) -> Deca
             lo, best = mid, cert
         else:
             hi = mid
+    upper = -a_worst * w
+    if lo * w > upper * (1 + 1e-12) + 1e-300:
+        return DecayRateCertificate(
+            certified=False, decay_rate_per_s=None, upper_bound_per_s=upper, iterations=it,
+            reason=(f"certificate {lo * w:.10g} 1/s contradicts the LAPACK decay rate {upper:.10g} 1/s at "
+                    f"r = {r_worst:.8g} (rounding): not certified"), certificate=best,
+            upper_bound_at_r=r_worst, rejected_per_s=float(hi * w), **base)
     return DecayRateCertificate(
-        certified=True, decay_rate_per_s=float(lo * w), upper_bound_per_s=float(hi * w),
-        iterations=it, reason="certified", certificate=best, **base,
+        certified=True, decay_rate_per_s=float(lo * w), upper_bound_per_s=float(upper),
+        iterations=it, reason="certified", certificate=best, upper_bound_at_r=r_worst,
+        rejected_per_s=float(hi * w), **base,
     )
+
+
+def worst_point(family: DriftFamily, interval: tuple[float, float], n: int = 201, top: int = 4) -> tuple[float, float]:
+    """(r, nondimensional spectral abscissa) of the worst point found on the interval: a uniform
+    grid, then a bounded scalar maximisation around each of its ``top`` worst local maxima. A LAPACK
+    value at a point, so minus it is a proven upper bound of the decay rate."""
+    r1, r2 = _check_interval(interval)
+    r = np.linspace(r1, r2, n)
+    a = family.spectral_abscissa(r)
+    peaks = [i for i in range(n) if (i == 0 or a[i] >= a[i - 1]) and (i == n - 1 or a[i] >= a[i + 1])]
+    best_r, best_a = float(r[int(np.argmax(a))]), float(a.max())
+    h = (r2 - r1) / (n - 1)
+    for i in sorted(peaks, key=lambda j: -a[j])[:top]:
+        lo, hi = max(r1, r[i] - h), min(r2, r[i] + h)
+        res = minimize_scalar(lambda x: -float(family.spectral_abscissa(np.array([x]))[0]), bounds=(lo, hi),
+                              method="bounded", options={"xatol": 1e-12 * (r2 - r1)})
+        if -res.fun > best_a:
+            best_r, best_a = float(res.x), float(-res.fun)
+    return best_r, best_a
 
 
 def certified_decay_rate(

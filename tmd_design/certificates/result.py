@@ -61,8 +61,14 @@ class GridDecayRate:
 class DecayRateCertificate:
     """Certified frozen-time decay rate over an interval by bisection on the shift beta.
 
-    ``decay_rate_per_s`` is the largest certified beta found (a lower bound of
-    -max_r spectral abscissa); ``upper_bound_per_s`` the smallest rejected one.
+    ``decay_rate_per_s`` is the largest certified beta found, a lower bound of the true decay rate
+    -max_r spectral abscissa. ``upper_bound_per_s`` is a proven upper bound: minus the LAPACK
+    spectral abscissa at ``upper_bound_at_r``, the worst point found by a grid and a bounded local
+    maximisation over the interval, so the bracket [decay_rate, upper_bound] contains the truth.
+    ``rejected_per_s`` is where the root-free test first failed in the bisection: not a proof (the
+    test is conservative near a root of the Hurwitz determinant), only where the bisection stopped.
+    A certified decay rate above the proven upper bound contradicts itself and is reported as not
+    certified.
     """
 
     parameter: str
@@ -76,6 +82,8 @@ class DecayRateCertificate:
     reason: str
     certificate: IntervalCertificate
     grid: GridDecayRate | None = None
+    upper_bound_at_r: float | None = None
+    rejected_per_s: float | None = None
 
     @property
     def grid_relative_difference(self) -> float | None:

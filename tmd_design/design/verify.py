@@ -14,6 +14,7 @@ import numpy as np
 
 from ..models import SymbolicModel, state_matrix
 from ..stability import eigenvalues
+from .refine import refine_worst
 from .scenarios import DESIGN_VARIABLES, ScenarioSet, UncertainAxis, scenario_product
 from .space import DesignSpace
 
@@ -124,6 +125,7 @@ class Verification:
     dense: ScenarioSet = field(repr=False)
     dense_growth: np.ndarray = field(repr=False)
     complete: bool = True  # False: a screening check on part of the dense grid (a lower bound)
+    n_refined: int = 0  # points added by the local refinement of the grid's worst (see .refine)
 
     @property
     def gap(self) -> float:
@@ -141,7 +143,8 @@ def verify_design(
     dense: ScenarioSet | None = None,
     scenario_growth: np.ndarray | None = None,
 ) -> Verification:
-    """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners).
+    """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners),
+    with the grid's worst local maxima refined by a bounded search (:mod:`.refine`).
 
     ``dense`` may pass that grid precomputed (it must be the one ``axes, corners, counts`` give);
     ``scenario_growth`` the LAPACK growth rates of ``x`` on ``scen`` when already computed.
@@ -149,7 +152,13 @@ def verify_design(
     g_s = _scenario_growth(ev, x, scen, scenario_growth)
     if dense is None:
         dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
-    return _verification(scen, g_s, dense, ev.growth(x, dense)[0], complete=True)
+    g_d = ev.growth(x, dense)[0]
+    refined, g_r = refine_worst(ev, x, dense, g_d, counts, axes)
+    if refined is None:
+        return _verification(scen, g_s, dense, g_d, complete=True)
+    # the grid's worst points refined locally (exact LAPACK values)
+    return _verification(scen, g_s, dense.concat(refined), np.concatenate([g_d, g_r]), complete=True,
+                         n_refined=len(refined))
 
 
 def screen_design(
@@ -203,7 +212,8 @@ def _scenario_growth(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, given: np.
     return ev.growth(x, scen)[0] if given is None else np.asarray(given, dtype=float)
 
 
-def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: np.ndarray, complete: bool) -> Verification:
+def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: np.ndarray, complete: bool,
+                  n_refined: int = 0) -> Verification:
     i_d, i_s = int(np.argmax(g_d)), int(np.argmax(g_s))
     if g_d[i_d] >= g_s[i_s]:
         at, fac, worst = dense.where(i_d), dense.tolerance_factors[i_d], float(g_d[i_d])
@@ -215,11 +225,12 @@ def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: n
         worst_case_factors=tuple(float(f) for f in fac),
         scenario_worst_growth_rate=float(g_s[i_s]),
         dense_worst_growth_rate=float(g_d[i_d]),
-        n_dense=len(dense),
+        n_dense=len(dense) - n_refined,
         dense_index=i_d,
         dense=dense,
         dense_growth=g_d,
         complete=complete,
+        n_refined=n_refined,
     )
 
 

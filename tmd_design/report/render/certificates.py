@@ -58,6 +58,8 @@ def summary_decay_rate(c) -> dict:
         "certified": c.certified,
         "decay_rate_per_s": _f(c.decay_rate_per_s),
         "upper_bound_per_s": _f(c.upper_bound_per_s),
+        "upper_bound_at_r": _f(c.upper_bound_at_r),
+        "rejected_per_s": _f(c.rejected_per_s),
         "iterations": int(c.iterations),
         "rtol": float(c.rtol),
         "reason": c.reason,
@@ -153,8 +155,10 @@ def _frozen_lines(result) -> list[str]:
     f = result.frozen
     if f.certified:
         lines = [f"- Frozen-time interval certificate: spectral abscissa <= -{f.decay_rate_per_s:.8g} 1/s "
-                 f"for every r in the interval (rejected at {f.upper_bound_per_s:.8g} 1/s; "
-                 "constant coefficient and Hurwitz determinant Delta_(N-1) root-free)."]
+                 "for every r in the interval (constant coefficient and Hurwitz determinant Delta_(N-1) "
+                 f"root-free); the true decay rate lies in [{f.decay_rate_per_s:.8g}, {f.upper_bound_per_s:.8g}] 1/s, "
+                 f"the upper end the LAPACK value at r = {f.upper_bound_at_r:.8g} (the bisection's test first "
+                 f"failed at {f.rejected_per_s:.8g} 1/s, which proves nothing)."]
     else:
         lines = [f"- Frozen-time interval certificate: **not certified** ({f.reason})."]
     if f.grid is not None:
