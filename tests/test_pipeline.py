@@ -75,3 +75,46 @@ def test_map_on_worker_processes_is_identical_to_serial(seed_space):
     with ProcessExecutor(2) as ex:
         parallel = run_map(seed_space, spec, executor=ex)
     np.testing.assert_array_equal(serial.spectral_abscissa, parallel.spectral_abscissa)
+
+
+def _chain_files(tmp_path, n: int = 4):
+    """A matrix host of n masses (chain springs, one friction entry) in CSV files (benchmarks' chain)."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+    from bench_scaling import chain
+
+    M, D, Ks, Kf, mu, _ = chain(n)
+    for name, X in {"M": M, "D": D, "Ks": Ks, "Kf": Kf}.items():
+        np.savetxt(tmp_path / f"{name}.csv", X, delimiter=",")
+    return f"model: {{family: matrix, M: M.csv, D: D.csv, K_s: Ks.csv, K_f: Kf.csv, mu: {mu}}}\n"
+
+
+def test_matrix_host_design_runs_end_to_end(tmp_path):
+    # The bugs met on matrix hosts (issue 16 item 5): the default drift ky_drift (the structural
+    # stiffness scale on a matrix model), the automatic drift scenarios without a time_domain section
+    # (perturbed at the TMD's DOF, not 'y'), and the equal-mass comparison with the baselines off.
+    p = tmp_path / "chain.yaml"
+    p.write_text(_chain_files(tmp_path) + textwrap.dedent("""\
+        design:
+          reference_frequency_hz: 260.0
+          tmds: [{name: tmd1, dof: q3}]
+          uncertain: [{parameter: ky_drift, range: [0.9, 1.1], samples: 5}]
+          baselines: {enabled: false}
+          equal_mass_comparison: 0.05
+        """))
+    assert main([str(p), "--out", str(tmp_path / "r"), "--quiet"]) == 0
+    s = json.loads((tmp_path / "r" / "chain" / "summary.json").read_text())
+    assert s["design"]["verified"] and s["design"]["worst_case_at"].keys() == {"ky_drift"}
+    assert s["design"]["equal_mass_comparison"]["seed_tmd_worst_case_growth_rate_per_s"] is not None
+    assert set(s["time_domain"]["runs"]["progressive"]) == {"no_tmd", "optimised", "seed_tmd"}
+
+
+def test_matrix_host_defaults_of_the_friction_oscillator_are_input_errors(tmp_path, capsys):
+    p = tmp_path / "chain.yaml"
+    p.write_text(_chain_files(tmp_path) + "design:\n  tmds: [{name: tmd1}]\n")
+    assert main([str(p), "--validate"]) == 2
+    err = capsys.readouterr().err
+    assert f"{p}:2: design.reference_frequency_hz: required for a matrix model" in err
+    assert f"{p}:3: design.tmds[0].dof: required for a matrix model" in err

@@ -267,7 +267,9 @@ def test_renderer_writes_its_figures(robustness, tmp_path):
     md = render.markdown(robustness, figures)
     assert not md.lstrip().startswith("## ")
     assert "#### Floquet check of the periodic drift" in md and "**Findings**" in md
-    assert len(figures.names) == 3 * (1 + 2)  # per scenario: comparison + one response per design
+    # per scenario: the comparison of the designs and the DOF histories of the last design listed
+    assert len(figures.names) == 3 * 2
+    assert all(n.endswith(("_compare.png", f"_{robustness.runs[-1].design}.png")) for n in figures.names)
     for name in figures.names:
         assert (tmp_path / "fig" / name).stat().st_size > 0
         assert f"(figures/{name})" in md

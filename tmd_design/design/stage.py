@@ -21,7 +21,9 @@ def run(spec: DesignSpec, ctx: Context) -> DesignStudy:
         fixed = spec.model_copy(update={
             "objective": "min_max_growth",
             "tmds": tuple(t.model_copy(update={"mass_ratio": spec.equal_mass_comparison}) for t in spec.tmds),
-            "baselines": spec.baselines.model_copy(update={"grid_resolution": 2, "differential_evolution": False}),
+            # the comparison needs the seed TMD's baseline, whatever the design's own baselines
+            "baselines": spec.baselines.model_copy(update={"enabled": True, "grid_resolution": 2,
+                                                           "differential_evolution": False}),
         })
         status(f"  equal-mass comparison at mass ratio {spec.equal_mass_comparison:g}", ctx.options)
         eq = design_tmd(ctx.host, fixed, ctx.options, "min_max_growth", with_baselines=True)

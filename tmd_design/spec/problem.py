@@ -47,9 +47,30 @@ def physics_warnings(problem: Problem) -> list[tuple[tuple, str]]:
     return out
 
 
+def matrix_model_errors(problem: Problem) -> list[tuple[tuple, str]]:
+    """Defaults that belong to the friction oscillator must be explicit on a matrix model: the 260 Hz
+    reference frequency of the brake-moan study and TMDs on its DOF ``y``."""
+    if problem.model.family != "matrix":
+        return []
+    out = []
+    d = problem.design
+    if d is not None and "reference_frequency_hz" not in d.model_fields_set:
+        out.append((("design", "reference_frequency_hz"), "required for a matrix model (the default 260 Hz is "
+                    "the brake-moan study's): give the frequency of the mode the TMD is to tune to"))
+    tmds = [(("design", "tmds", i, "dof"), t) for i, t in enumerate(d.tmds if d is not None else ())]
+    tmds += [(("model", "tmds", i, "dof"), t) for i, t in enumerate(problem.model.tmds)]
+    for path, t in tmds:
+        if "dof" not in t.model_fields_set:
+            out.append((path, "required for a matrix model (the default DOF 'y' is the friction oscillator's): "
+                        "name the DOF the TMD is attached to"))
+    if d is not None and "tmds" not in d.model_fields_set:
+        out.append((("design", "tmds"), "required for a matrix model: list the TMDs with their DOF"))
+    return out
+
+
 def physics_errors(problem: Problem) -> list[tuple[tuple, str]]:
     """Combinations that cannot describe a physical system."""
-    out = []
+    out = matrix_model_errors(problem)
     for i, t in enumerate(problem.model.tmds):
         if t.damping_ratio is not None and t.damping_ratio >= 1.0:
             out.append((("model", "tmds", i, "damping_ratio"),

@@ -27,7 +27,10 @@ def run(spec, ctx: Context) -> TimeDomainStudy:
     try:
         if spec is None:
             chosen = [ctx.catalogue.get(n) for n in AUTOMATIC if n in ctx.catalogue]
-            return seed_robustness_study(ctx.host, chosen, ctx.host.drift_target, ctx.options)
+            # the perturbation starts where the designed TMD sits (the DOF that moves in the mode)
+            dof = ctx.problem.design.tmds[0].dof
+            return seed_robustness_study(ctx.host, chosen, ctx.host.drift_target, ctx.options,
+                                         initial_displacement_m={dof: 1e-3})
         cat = ctx.catalogue.with_designs(own_designs(ctx))
         return run_spec(spec, ctx.host, {n: cat.get(n) for n in cat}, ctx.options)
     except (KeyError, ValueError) as exc:

@@ -73,15 +73,20 @@ def seed_robustness_study(
     integrator: IntegratorOptions = IntegratorOptions(samples_per_period=24),
     duration_s: float = 4.0,
     floquet_check: bool = True,
+    initial_displacement_m: dict[str, float] | None = None,
 ) -> TimeDomainStudy:
-    """The seed's three drift presets (factor on ``parameter``) for ``designs``.
+    """The seed's three drift presets (factor on ``parameter``) for ``designs``, from an initial
+    displacement of 1 mm at ``initial_displacement_m`` (default: on the host's DOF ``y`` if it has
+    one, else on its first DOF).
 
     Each design's spectral abscissa at the nominal stiffness is kept beside the runs (a design
     unstable without drift diverges whatever the drift). With ``floquet_check`` each design also
     gets the Floquet exponent of the constant-sinusoidal drift r = 1 + 0.3 sin(2 pi t) (the
     periodic-drift verdict its time series should agree with).
     """
-    scenarios = seed_robustness_scenarios(parameter, duration_s)
+    if initial_displacement_m is None:
+        initial_displacement_m = {"y" if "y" in host.dof_names else host.dof_names[0]: 1e-3}
+    scenarios = seed_robustness_scenarios(parameter, duration_s, initial_displacement_m)
     study = run_designs(host, designs, scenarios, options, integrator, name="seed_robustness")
     nominal, checks = [], []
     for d in designs:

@@ -22,7 +22,8 @@ KINDS = ("time_domain", "time_domain_run")
 NOMINAL_SCENARIO = "progressive"
 FLOQUET_SCENARIO = "constant_sinusoidal"
 
-_MAX_POINTS = 40000  # plotted samples per curve; beyond that, decimate (figures, not data)
+_PORTRAIT_POINTS = 8000  # phase-portrait samples drawn (figures, not data)
+_BUCKETS = 1500  # time slices of a drawn history: about the figure's pixel columns
 
 
 # --- words -------------------------------------------------------------------------------------
@@ -141,8 +142,25 @@ def summary(r) -> dict:
 # --- figures -----------------------------------------------------------------------------------
 
 def _thin(*arrays: np.ndarray) -> list[np.ndarray]:
-    step = max(1, len(arrays[0]) // _MAX_POINTS)
+    """Every k-th sample, at most ``_PORTRAIT_POINTS`` (for curves that are not functions of time)."""
+    step = max(1, len(arrays[0]) // _PORTRAIT_POINTS)
     return [a[::step] for a in arrays]
+
+
+def _envelope(t: np.ndarray, y: np.ndarray, buckets: int = _BUCKETS) -> tuple[np.ndarray, np.ndarray]:
+    """A time history reduced to the minimum and maximum of each of ``buckets`` time slices.
+
+    A 260 Hz response over seconds has far more oscillations than the figure has pixel columns:
+    drawn whole it is a solid band that costs seconds to rasterise; the extremes per column draw
+    the same band (no sample's excursion is lost, unlike striding, which aliases)."""
+    n = len(t)
+    if n <= 2 * buckets:
+        return t, y
+    edges = np.linspace(0, n, buckets + 1).astype(int)
+    lo = np.minimum.reduceat(y, edges[:-1])
+    hi = np.maximum.reduceat(y, edges[:-1])
+    tt = np.repeat(t[edges[:-1]], 2)
+    return tt, np.column_stack([lo, hi]).ravel()
 
 
 def _shade_unstable(ax, t: np.ndarray, sigma: np.ndarray, label: str | None = "frozen-time unstable",
@@ -172,7 +190,7 @@ def draw_amplitude(run, ax=None):
     if ax is None:
         fig, ax = figure(size=(8, 3))
     tr, env = run.trajectory, run.envelope
-    tt, aa = _thin(tr.t_s, run.amplitude_ratio)
+    tt, aa = _envelope(tr.t_s, run.amplitude_ratio)
     ax.semilogy(tt, aa, lw=0.6, label="||z|| / ||z(0)||")
     if env.peak_t_s.size:
         ax.semilogy(env.peak_t_s, env.peak_amplitude / env.amplitude0, "k.", ms=1.5,
@@ -214,7 +232,7 @@ def draw_response(run, axes=None):
     n = len(tr.dof_names)
     for i, d in enumerate(tr.dof_names):
         ax = time_axes[i]
-        tt, qq = _thin(tr.t_s, tr.q[:, i])
+        tt, qq = _envelope(tr.t_s, tr.q[:, i])
         ax.plot(tt, qq, lw=0.6)
         ax.set_ylabel(f"{d} [m]")
         ax.axhline(0, color="k", lw=0.4)
@@ -222,7 +240,7 @@ def draw_response(run, axes=None):
             ax.axvline(tr.divergence_time_s, color="r", ls="--", lw=0.8)
     draw_amplitude(run, time_axes[n])
     for ax, key in zip(time_axes[n + 1:], tr.extra):
-        tt, ee = _thin(tr.t_s, tr.extra[key])
+        tt, ee = _envelope(tr.t_s, tr.extra[key])
         ax.plot(tt, ee, lw=0.6, color="C2")
         unit = "deg" if key.endswith("_deg") else ("N/m" if "N_per_m" in key else "SI")
         ax.set_ylabel(f"{key} [{unit}]")
@@ -242,7 +260,7 @@ def draw_comparison(study, scenario: str, axes=None):
         ax1, ax2 = axes
     runs = [r for r in study.runs if r.scenario == scenario]
     for k, r in enumerate(runs):
-        tt, aa = _thin(r.trajectory.t_s, r.amplitude_ratio)
+        tt, aa = _envelope(r.trajectory.t_s, r.amplitude_ratio)
         lab = r.design + (f" (diverged at {r.divergence_time_s:.2f} s)" if r.diverged else "")
         ax1.semilogy(tt, aa, lw=0.7, color=f"C{k}", label=lab)
         ax2.plot(r.t_abscissa_s, r.frozen_abscissa_per_s, lw=1.0, color=f"C{k}", label=r.design)
@@ -289,8 +307,13 @@ def _scenario_markdown(study, scenario: str, figures) -> list[str]:
     lines += TABLE_HEAD + [_row(r) for r in runs] + [""]
     if len(runs) > 1:
         lines += [figures.add(f"{stem}_compare", draw_comparison(study, scenario), f"{scenario}: designs compared"), ""]
-    for r in runs:
-        lines += [figures.add(f"{stem}_{_slug(r.design)}", draw_response(r), f"{scenario}, {r.design}"), ""]
+    # The comparison carries every design's amplitude; the DOF histories and the phase portrait are
+    # drawn for the last design listed (the automatic scenarios list the optimised design last):
+    # one figure per design and scenario made the report long and its writing slow (~1 s each).
+    r = runs[-1]
+    if len(runs) > 1:
+        lines += [f"DOF histories of `{r.design}` (the other designs' amplitudes are in the comparison above):", ""]
+    lines += [figures.add(f"{stem}_{_slug(r.design)}", draw_response(r), f"{scenario}, {r.design}"), ""]
     return lines
 
 
