@@ -115,6 +115,36 @@ def grid_pick(ev, X, worst, objective: str, margin_per_s: float) -> int:
     return int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
 
 
+def grid_lower_bounds(ev: Evaluator, scen: ScenarioSet, resolution: int) -> tuple[np.ndarray, np.ndarray]:
+    """All grid designs and a lower bound of each one's worst case: the worst over the scenarios
+    at the nominal tolerance corner (exact LAPACK values on a subset of the scenarios)."""
+    nominal = np.flatnonzero(np.all(scen.tolerance_factors == 1.0, axis=1))
+    sub = scen.subset(nominal) if 0 < nominal.size < len(scen) else scen
+    return grid_evaluate(ev, sub, resolution)
+
+
+def grid_pick_exact(ev: Evaluator, X: np.ndarray, lower: np.ndarray, scen: ScenarioSet, objective: str,
+                    margin_per_s: float, chunk: int = 64) -> tuple[int, int]:
+    """(index, designs evaluated in full): the grid design :func:`grid_pick` would choose from the
+    full evaluation, by branch and bound on the lower bounds (the score is monotone in the worst
+    case), so only the designs whose bound could still win are evaluated on every scenario; ties
+    go to the lowest index, as with ``argmin``."""
+    bound = _score(ev, lower, X, objective, margin_per_s)
+    order = np.lexsort((np.arange(len(X)), bound))
+    best, best_i, done = np.inf, -1, 0
+    for a in range(0, len(order), chunk):
+        idx = order[a: a + chunk]
+        idx = idx[bound[idx] <= best]
+        if idx.size == 0:
+            break
+        score = _score(ev, ev.worst(X[idx], scen), X[idx], objective, margin_per_s)
+        done += idx.size
+        for i, sc in zip(idx, score):
+            if sc < best or (sc == best and i < best_i):
+                best, best_i = float(sc), int(i)
+    return best_i, done
+
+
 def timed(fn, *args):
     """(fn(*args), seconds): a baseline's shared part and what it cost."""
     t0 = time.perf_counter()
@@ -134,15 +164,19 @@ def grid(
 ) -> BaselineResult:
     """Brute-force grid over the free variables (``resolution`` points each, uniform).
 
-    ``evaluated`` ((X, worst), seconds) from :func:`grid_evaluate` lets the objectives share one
-    evaluation of the grid (its time counts in each baseline's time, as if run alone).
+    Every grid design is bounded from below on the nominal-corner scenarios, and only those whose
+    bound could still win are evaluated on every scenario (:func:`grid_pick_exact`): the same pick
+    as a full evaluation. ``evaluated`` ((X, lower bounds), seconds) from
+    :func:`grid_lower_bounds` lets the objectives share the bounds (their time counts in each
+    baseline's time, as if run alone).
     """
     t0 = time.perf_counter()
-    (X, worst), t_eval = evaluated if evaluated is not None else timed(grid_evaluate, ev, scen, resolution)
-    best = int(np.argmin(_score(ev, worst, X, objective, margin_per_s)))
+    (X, lower), t_eval = evaluated if evaluated is not None else timed(grid_lower_bounds, ev, scen, resolution)
+    best, n_full = grid_pick_exact(ev, X, lower, scen, objective, margin_per_s)
     name = "grid" if resolution is None else f"grid_{resolution}"
     r = _from_verification(name, ev, X[best], scen, axes, corners, counts, t0, {
-        "resolution": int(resolution), "points": int(X.shape[0]), "scenarios": len(scen)})
+        "resolution": int(resolution), "points": int(X.shape[0]), "scenarios": len(scen),
+        "evaluated_on_every_scenario": int(n_full)})
     return replace(r, time_s=r.time_s + (t_eval if evaluated is not None else 0.0))
 
 

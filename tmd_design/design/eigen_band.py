@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..stability import batched
 from .scenarios import ScenarioSet
 from .verify import Evaluator, state_matrices
 
@@ -100,8 +101,8 @@ def band(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, size: int, cluster_gap
     x = np.asarray(x, dtype=float)
     M, D, K = (Z[0] for Z in ev.matrices(x, scen))
     n = M.shape[-1]
-    lam, V = np.linalg.eig(state_matrices(M, D, K))
-    W = np.linalg.inv(V)
+    lam, V = batched(np.linalg.eig, state_matrices(M, D, K))
+    W = batched(np.linalg.inv, V)
     S = len(scen)
     idx = _upper_order(lam, n)[:, :size]
     rows = np.arange(S)[:, None]

@@ -181,7 +181,7 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
     margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
     status(f"  baseline: grid {spec.baselines.grid_resolution} per variable", options)
     res = spec.baselines.grid_resolution
-    evaluated = shared(("grid", res), lambda: bl.timed(bl.grid_evaluate, s.ev, s.scenarios, res))
+    evaluated = shared(("grid", res), lambda: bl.timed(bl.grid_lower_bounds, s.ev, s.scenarios, res))
     out.append(bl.grid(s.ev, s.scenarios, s.axes, s.corners, s.counts, res, objective, margin, evaluated))
     if spec.baselines.differential_evolution:
         status("  baseline: differential_evolution", options)

@@ -10,6 +10,7 @@ from ..context import Context
 from ..progress import RunOptions, status
 from ..spec.loader import Located, ProblemError
 from ..spec.problem import Problem
+from .concurrent import Pending
 from .result import ModelSummary, ProblemResult, Section
 from .stages import STAGES
 from .validate import check_names
@@ -25,23 +26,39 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
     ctx = Context.initial(problem, located.source, host, options, executor)
     check_names(problem, ctx, located)
     timings = {"build_model": time.perf_counter() - t0}
-    sections, messages, failed = [], [], False
+    done: dict[str, tuple] = {}  # stage key -> (stage, result)
+    pending: list[Pending] = []
+    stopped = False
     for stage in STAGES:
         if not stage.applies(problem):
             continue
         status(f"[{ctx.name}] {stage.heading}", options)
+        if stage.concurrent:
+            pending.append(Pending(stage, ctx))
+            continue
         t = time.perf_counter()
         result = stage.run(stage.spec(problem), ctx)
         timings[stage.key] = time.perf_counter() - t
         if result is None:
             continue
-        sections.append(Section(stage.key, stage.heading, result))
+        done[stage.key] = (stage, result)
         ctx = stage.advance(ctx.with_result(stage.key, result), result)
+        if stage.outcome(result).stop:
+            stopped = True
+            break
+    for p in pending:
+        result, timings[p.stage.key] = p.result()
+        if result is not None and not stopped:
+            done[p.stage.key] = (p.stage, result)
+    sections, messages, failed = [], [], False
+    for stage in STAGES:  # pipeline order, whichever finished first
+        if stage.key not in done:
+            continue
+        result = done[stage.key][1]
+        sections.append(Section(stage.key, stage.heading, result))
         out = stage.outcome(result)
         messages += out.messages
         failed = failed or out.failed
-        if out.stop:
-            break
     return ProblemResult(ctx.name, problem, located.source, ModelSummary.of(ctx.space.model), tuple(sections),
                          "failed" if failed else "ok", tuple(messages), timings)
 

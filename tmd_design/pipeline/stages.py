@@ -54,6 +54,9 @@ class Stage:
         The context the later stages see (e.g. the calibrated host, new designs).
     outcome
         Messages, failure and whether the later stages can run.
+    concurrent
+        The stage only reads the context (its ``advance`` keeps it): it may run in a forked
+        worker beside the later stages (:mod:`.concurrent`).
     """
 
     key: str
@@ -63,6 +66,7 @@ class Stage:
     run: Callable[[Any, Context], Any]
     advance: Callable[[Context, Any], Context] = _keep
     outcome: Callable[[Any], Outcome] = _ok
+    concurrent: bool = False
 
 
 STAGES: tuple[Stage, ...] = (
@@ -75,7 +79,8 @@ STAGES: tuple[Stage, ...] = (
           design.advance, design.outcome),
     Stage("branches", "Calibration branches: the design on each", branches.applies, lambda p: p.design,
           branches.run),
-    Stage("certificates", "Stability certificates", certificates.applies, lambda p: p.certificates, certificates.run),
+    Stage("certificates", "Stability certificates", certificates.applies, lambda p: p.certificates, certificates.run,
+          concurrent=True),
     Stage("time_domain", "Time-domain verification", time_domain.applies, lambda p: p.time_domain,
           time_domain.run, time_domain.advance),
     Stage("floquet", "Periodic drift: Floquet analysis", lambda p: bool(p.floquet), lambda p: p.floquet, floquet.run),

@@ -6,6 +6,9 @@ importing the report never changes a notebook's backend.
 
 from __future__ import annotations
 
+import multiprocessing as mp
+import os
+import pickle
 from pathlib import Path
 
 import matplotlib as mpl
@@ -58,23 +61,53 @@ def pretty(name: str) -> str:
     return name + " [-]"
 
 
+def _save_pickled(job: tuple[bytes, str, int | None]) -> str:
+    blob, path, dpi = job
+    save(pickle.loads(blob), path, dpi)
+    return path
+
+
 class Figures:
     """The figures of one report: renderers draw, this names, saves and links them.
 
-    ``folder`` None draws nothing to disk (the Markdown still links the names).
+    ``folder`` None draws nothing to disk (the Markdown still links the names). With ``deferred``
+    the figures are saved by :meth:`flush`, in ``workers`` forked processes where the platform
+    forks: rasterising is most of a report's writing time (about 0.5 s a figure) and each figure is
+    independent; otherwise each is saved when added.
     """
 
-    def __init__(self, folder: Path | None, rel: str = "figures") -> None:
+    def __init__(self, folder: Path | None, rel: str = "figures", workers: int | None = None,
+                 deferred: bool = False) -> None:
+        self.deferred = deferred
         self.folder = None if folder is None else Path(folder)
         self.rel = rel
         self.names: list[str] = []
+        self.workers = workers if workers is not None else min(2, len(os.sched_getaffinity(0)))
+        self._pending: list[tuple[Figure, Path, int | None]] = []
 
     def add(self, stem: str, fig: Figure, caption: str, dpi: int | None = None) -> str:
-        """Save ``fig`` as ``stem.png``; returns the Markdown image line."""
+        """Save (or, deferred, queue) ``fig`` as ``stem.png``; returns the Markdown image line."""
         name = f"{stem}.png"
         if name in self.names:
             raise ValueError(f"figure {name} written twice in one report")
         self.names.append(name)
         if self.folder is not None:
-            save(fig, self.folder / name, dpi)
+            self._pending.append((fig, self.folder / name, dpi))
+            if not self.deferred:
+                self.flush()
         return f"![{caption}]({self.rel}/{name})"
+
+    def flush(self) -> list[Path]:
+        """Save every queued figure; returns their paths."""
+        jobs, self._pending = self._pending, []
+        if not jobs:
+            return []
+        self.folder.mkdir(parents=True, exist_ok=True)
+        if self.workers > 1 and len(jobs) > 2 and "fork" in mp.get_all_start_methods():
+            blobs = [(pickle.dumps(f), str(path), dpi) for f, path, dpi in jobs]
+            with mp.get_context("fork").Pool(self.workers) as pool:
+                pool.map(_save_pickled, blobs, chunksize=1)
+        else:
+            for f, path, dpi in jobs:
+                save(f, path, dpi)
+        return [path for _, path, _ in jobs]

@@ -29,7 +29,9 @@ def write_report(result, out_root: Path) -> Path:
         fig_dir = tmp / FIG_DIR
         fig_dir.mkdir()
         data = summary(result)
-        text = document(result, data, Figures(fig_dir, FIG_DIR))
+        figures = Figures(fig_dir, FIG_DIR, deferred=True)
+        text = document(result, data, figures)
+        figures.flush()
         (tmp / "report.md").write_text(text, encoding="utf-8")
         (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")

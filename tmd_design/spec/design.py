@@ -78,7 +78,8 @@ class BaselinesSpec(Strict):
     de_popsize: int = Field(15, ge=4)
     de_maxiter: int = Field(300, ge=1)
     de_tol: NonNegative = 1e-8
-    de_atol_per_s: NonNegative = 1e-5
+    # the designer's own exchange tolerance: a tighter one doubles its generations for no better answer
+    de_atol_per_s: NonNegative = 1e-3
 
 
 class SolverSpec(Strict):
