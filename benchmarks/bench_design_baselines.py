@@ -114,7 +114,7 @@ def pygranso_solve(s, objective: str, x0: np.ndarray, maxit: int) -> tuple[np.nd
     sp, scen = s.space, s.scenarios
     w = sp.omega_ref_rad_per_s
     lo, hi = sp.lower[sp.free], sp.upper[sp.free]
-    Mh, Dh, Kh = (torch.tensor(H) for H in scen.host_matrices)
+    Mh, Dh, Kh = (torch.tensor(H) for H in scen.host_stacks(s.host))
     fac = torch.tensor(scen.tolerance_factors)
     j = s.host.dof_names.index(sp.tmds[0].dof)
     mh = sp.host_mass_kg[0]

@@ -185,7 +185,7 @@ def _check_optimum(host, r, spec):
     sp = r.space
     ev = Evaluator(host, sp)
     s = setup(host, spec)
-    dense_w = dense_worst(ev, r.x, s.axes, s.corners, [spec.verification.dense_points])[0]
+    dense_w = dense_worst(ev, r.x, s.axes, s.corners, s.counts)[0]
     sc = scenario_product(host, s.axes, s.corners)
     assert ev.worst(r.x, sc)[0] <= r.worst_case_growth_rate + 1e-9
     assert dense_w <= r.worst_case_growth_rate + 1e-9
@@ -204,7 +204,7 @@ def test_min_max_growth_optimum_is_verified_and_locally_optimal(which, high, low
     # more than 1e-5 1/s (the tie-break weighs at most 1e-4 1/s per full box width).
     P = local_perturbations(r.space, r.x, 0.01)
     su = setup(host, spec)
-    wp = dense_worst(ev, P, su.axes, su.corners, [spec.verification.dense_points])
+    wp = dense_worst(ev, P, su.axes, su.corners, su.counts)
     assert np.min(wp) >= w - 1e-5
     s = render.objective_summary(r)
     json.dumps(s, allow_nan=False)
@@ -237,7 +237,7 @@ def test_min_mass_feasible_and_locally_minimal(low):
     # any lighter neighbour (1 % box width) violates the margin on the dense grid
     P = local_perturbations(r.space, r.x, 0.01)
     su = setup(low, spec)
-    wp = dense_worst(ev, P, su.axes, su.corners, [spec.verification.dense_points])
+    wp = dense_worst(ev, P, su.axes, su.corners, su.counts)
     lighter = P[:, 0] < r.x[0] - 1e-12
     assert lighter.any() and np.all(wp[lighter] > -margin)
 
@@ -329,7 +329,7 @@ def test_no_multistart_candidate_beats_the_reported_design(high, low):
         assert screened  # the winner is always screened
         for m in r.multistart:
             x = np.array(m["x"])
-            full = max(ev.worst(x, sc)[0], dense_worst(ev, x, su.axes, su.corners, [spec.verification.dense_points])[0])
+            full = max(ev.worst(x, sc)[0], dense_worst(ev, x, su.axes, su.corners, su.counts)[0])
             assert full >= r.worst_case_growth_rate - SELECTION_RESOLUTION_PER_S
             if m["screened_worst_per_s"] is not None:
                 # same LAPACK values up to rounding (|lambda| ~ 1.6e3 1/s: 1e-9 is ~3000 ulp)
@@ -399,7 +399,7 @@ def test_reported_design_always_has_the_full_dense_check(high):
     spec = fast_spec()
     for objective in ("min_max_growth", "min_mass"):
         r = design_tmd(high, spec, QUIET, objective=objective)
-        assert r.n_dense == spec.verification.dense_points * 5  # 2001 drift points x 5 tolerance corners
+        assert r.n_dense == 2001 * 5  # auto on a 3-DOF model: 2001 drift points x 5 tolerance corners
 
 
 def test_two_tmds_design_is_verified_and_screened_without_a_full_grid(high):
@@ -414,7 +414,7 @@ def test_two_tmds_design_is_verified_and_screened_without_a_full_grid(high):
     s = setup(high, two)
     assert 5 ** 6 > SCREEN_HALTON and screened_starts(s, 2, "min_max_growth").shape == (2, 6)
     r2, r1 = design_tmd(high, two, QUIET), design_tmd(high, one, QUIET)
-    assert r2.verified and r2.feasible and r2.n_dense == two.verification.dense_points
+    assert r2.verified and r2.feasible and r2.n_dense == 2001  # auto on 4 DOFs; no tolerance corners
     _check_optimum(high, r2, two)
     assert r2.worst_case_growth_rate < r1.worst_case_growth_rate - 1.0
 

@@ -23,8 +23,9 @@ from bench_scaling import chain  # noqa: E402
 
 QUIET = RunOptions(quiet=True)
 # On the 8-DOF chain host with a 5 % TMD on q8, two basins (measured from 8 Halton starts): tuning
-# 1.254 reaches -18.61 1/s, tuning 1.077 only -17.39 1/s. The start below lies in the poor one.
-POOR_START = np.array([[0.05, 1.0, 0.012]])
+# 1.254 reaches -18.61 1/s, tuning 1.077 only -17.39 1/s. The start below lies in the poor one
+# (IPOPT from tuning 1.05 ends there at every damping ratio 0.012-0.1 tried).
+POOR_START = np.array([[0.05, 1.05, 0.012]])
 
 
 def _spec(search: str) -> tuple:

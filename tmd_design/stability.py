@@ -19,21 +19,26 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
+from threadpoolctl import ThreadpoolController
 
 SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
 
 
-# Stacks of at least this many matrices are split over the cores: LAPACK runs per matrix and
-# numpy releases the GIL around it, so threads give the same numbers faster (measured on 2
-# cores: 2.6x for 20000 6x6 matrices, 1.4x for 400 42x42 ones).
-PARALLEL_MIN_BATCH = 512
+# Stacks are split over the cores from about this much LAPACK work (matrices x size^3): numpy
+# releases the GIL around each call, so threads give the same numbers faster. OpenBLAS's own
+# threads are limited to one meanwhile (two levels of threads on 2 cores contend: 130x130 eig
+# took 9.5 ms per matrix split, 9.0 ms not split, 4.5-5.8 ms split with one BLAS thread).
+# Measured on 2 cores: 1.9x for 20000 6x6 matrices, 1.4-1.9x for 42 66x66 or 130x130; none for
+# 42 34x34 (below the threshold the thread hand-off costs more than it saves).
+PARALLEL_MIN_WORK = 2_000_000
 _POOL: ThreadPoolExecutor | None = None
+_BLAS: ThreadpoolController | None = None
 
 
 def _forget_pool() -> None:
     # A forked child inherits the pool object but not its threads: it must make its own.
-    global _POOL
-    _POOL = None
+    global _POOL, _BLAS
+    _POOL, _BLAS = None, None
 
 
 os.register_at_fork(after_in_child=_forget_pool)
@@ -46,15 +51,23 @@ def _pool() -> ThreadPoolExecutor:
     return _POOL
 
 
+def _blas() -> ThreadpoolController:
+    global _BLAS
+    if _BLAS is None:
+        _BLAS = ThreadpoolController()
+    return _BLAS
+
+
 def batched(fn, A: np.ndarray):
     """``fn`` (a LAPACK routine over the last two axes) on a stack, in parallel chunks."""
     A = np.asarray(A)
     n = A.reshape(-1, *A.shape[-2:]).shape[0] if A.ndim >= 2 else 1
     workers = _pool()._max_workers
-    if A.ndim < 3 or n < PARALLEL_MIN_BATCH or workers == 1:
+    if A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK or workers == 1:
         return fn(A)
     flat = A.reshape(-1, *A.shape[-2:])
-    parts = list(_pool().map(fn, np.array_split(flat, workers)))
+    with _blas().limit(limits=1, user_api="blas"):
+        parts = list(_pool().map(fn, np.array_split(flat, workers)))
     if isinstance(parts[0], tuple):
         return tuple(np.concatenate(p).reshape(A.shape[:-2] + p[0].shape[1:]) for p in zip(*parts))
     return np.concatenate(parts).reshape(A.shape[:-2] + parts[0].shape[1:])

@@ -44,6 +44,16 @@ POLISH_SCENARIOS = 16  # most scenarios the lifted polish carries
 # A band solve that has not converged by then is stalling at a coalescence (measured: the band
 # NLP converges in 15-65 iterations elsewhere): the lifted polish takes over.
 BAND_MAX_ITER = 150
+# The start is feasible with z just above the worst band eigenvalue: a large first barrier (IPOPT's
+# adaptive rule) pushes z up by the sum of every slot's barrier gradient before it comes down
+# (measured, 3 TMDs: z from -0.19 to +0.84 over 75 iterations, 150 iterations unfinished); a
+# small monotone one stays near it (the same solve converged in 85 iterations).
+BAND_MU_INIT = 1e-3
+ACTIVE_ROUNDS = 12  # scenario exchanges inside one solve before it carries every scenario
+ACTIVE_MAX_FIRST = 64  # most scenarios in the first subset
+ACTIVE_TOLERANCE_PER_S = 1e-6  # an inactive scenario this far above the bound joins the set
+ACTIVE_WINDOW = 1.0  # first set: the scenarios within this many sigma_scale of the worst at x0
+# (measured on the 64-DOF chain: 0.1 let 47-92 of 105 scenarios join over the rounds, slower)
 
 
 class _BandModel:
@@ -154,19 +164,54 @@ class BandProblem:
         opts = {"print_time": False, "ipopt": {
             "print_level": 0, "sb": "yes", "max_iter": min(o.max_iter, BAND_MAX_ITER), "tol": o.tol,
             "acceptable_tol": o.acceptable_tol, "constr_viol_tol": o.feasibility_tol,
-            "hessian_approximation": "limited-memory", "mu_strategy": o.mu_strategy}}
+            "hessian_approximation": "limited-memory", "mu_strategy": "monotone", "mu_init": BAND_MU_INIT}}
         return ca.nlpsol("tmd_band", "ipopt", {"x": W, "f": self.box.objective(W[:nu], W[nu], objective, o.regularisation), "g": g(W)}, opts), g
 
     def solve(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
               warm: NLPSolution | None = None) -> NLPSolution:
-        """The band solve, polished by the lifted band where it stalled or ends at a coalescence."""
-        first = self.solve_band(scen, objective, x0, margin_per_s, warm)
+        """The band solve on the active scenarios (see :meth:`solve_active`), polished by the
+        lifted band where it stalled or ends at a coalescence."""
+        first = self.solve_active(scen, objective, x0, margin_per_s, warm)
         active = self._near_active(scen, first)
         if first.success and not self._coalescing(scen.subset(active), first.x):
             return first
         lifted = LiftedBandProblem(self.ev, self.options, self.band_size)
         polished = lifted.solve(scen.subset(active), objective, first.x, margin_per_s, warm=first)
         return self._better(scen, objective, margin_per_s, first, polished)
+
+    def solve_active(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
+                     warm: NLPSolution | None = None) -> NLPSolution:
+        """Band solves on a growing subset of the scenarios until none outside it exceeds the bound.
+
+        Each band evaluation costs one eigendecomposition per scenario it carries, and a min-max
+        optimum over n free variables binds generically at most n + 1 of them. The subset starts
+        with the ``2 (n + 1)`` worst scenarios at ``x0`` (and every one within ``ACTIVE_WINDOW``
+        sigma_scale of the worst, up to ``ACTIVE_MAX_FIRST``); after each solve LAPACK eigenvalues
+        (no vectors) of every scenario add the ``2 (n + 1)`` worst of those above the solve's
+        bound, and the solve continues warm from its answer. The answer satisfies the epigraph on
+        every scenario (to ``ACTIVE_TOLERANCE_PER_S``); after ``ACTIVE_ROUNDS`` rounds the last
+        solve carries them all.
+        """
+        g = self.ev.growth(self.space.clip(x0), scen)[0]
+        step = 2 * (self.free.size + 1)
+        order = np.argsort(-g, kind="stable")
+        near = order[g[order] >= g[order[0]] - ACTIVE_WINDOW * self.options.sigma_scale_per_s]
+        active = np.sort(order[: max(step, min(near.size, ACTIVE_MAX_FIRST))])
+        iterations, elapsed = 0, 0.0
+        for round_ in range(ACTIVE_ROUNDS + 1):
+            if round_ == ACTIVE_ROUNDS:
+                active = np.arange(len(scen))
+            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm)
+            iterations, elapsed = iterations + sol.iterations, elapsed + sol.time_s
+            if active.size == len(scen):
+                break
+            g = self.ev.growth(sol.x, scen)[0]
+            above = np.setdiff1d(np.flatnonzero(g > sol.growth_bound_per_s + ACTIVE_TOLERANCE_PER_S), active)
+            if above.size == 0:
+                break
+            above = above[np.argsort(-g[above], kind="stable")[:step]]
+            active, x0, warm = np.union1d(active, above), sol.x, sol
+        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen))
 
     def _near_active(self, scen: ScenarioSet, sol: NLPSolution, count: int = POLISH_SCENARIOS) -> np.ndarray:
         """The scenarios whose spectral abscissa at ``sol`` is within ``sigma_scale`` of the worst."""

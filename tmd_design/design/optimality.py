@@ -26,7 +26,7 @@ from .starts import BoxScreening
 
 FEASIBLE_SLACK_PER_S = 1e-9
 MASS_TOLERANCE = 1e-3  # relative: a design lighter by less than this is as light
-AGREEMENT = 1e-3  # starts ending within this distance (unit box, max norm) of the design agree
+AGREEMENT = 1e-3  # starts ending within this distance (unit box, max norm) of the winning start agree
 
 
 @dataclass(frozen=True)
@@ -134,7 +134,11 @@ def assess(s: Setup, objective: str, x: np.ndarray, worst: float, screening: Box
         if g is not None:
             g_base[b.name] = g
     width = s.space.upper - s.space.lower + 1e-300
-    agree = sum(np.max(np.abs(np.array(m["x"]) - x) / width) <= AGREEMENT for m in multistart)
+    # Starts agreeing: ended where the start that led to the design ended (the exchange loop moves
+    # the winner on after the multi-start, so the final design itself is no reference).
+    ends = [np.array(m["x"]) for m in multistart]
+    ref = min(ends, key=lambda e: float(np.max(np.abs(e - x) / width))) if ends else x
+    agree = sum(np.max(np.abs(e - ref) / width) <= AGREEMENT for e in ends)
     beaten = [f"the screened point {np.round(screened.x, 4).tolist()} by {g_screen:.4g}"] if (
         g_screen is not None and g_screen > tol) else []
     beaten += [f"baseline {k} by {v:.4g}" for k, v in g_base.items() if v > tol]

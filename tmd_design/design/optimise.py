@@ -36,6 +36,24 @@ PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before
 PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange re-solve
 
 
+def exchange_points(v: Verification, n_tmd: int) -> np.ndarray:
+    """Dense points one exchange round adds: the worst one; with several TMDs (whose tolerance
+    corners the optimisation carries only in part, see ``scenario_corners``) also the worst point
+    of every other corner above the sampled worst case, at most 3 n_tmd + 1 in all."""
+    if n_tmd <= 1:
+        return np.array([v.dense_index])
+    g, fac = v.dense_growth, v.dense.tolerance_factors
+    picked: list[int] = []
+    seen: list[np.ndarray] = []
+    for i in np.argsort(-g, kind="stable"):
+        if g[i] <= v.scenario_worst_growth_rate or len(picked) > 3 * n_tmd:
+            break
+        if not any(np.array_equal(fac[i], f) for f in seen):
+            picked.append(int(i))
+            seen.append(fac[i])
+    return np.array(picked or [v.dense_index])
+
+
 def solver_ok(sol: NLPSolution) -> bool:
     # Restoration_Failed / max-iterations can still end on a feasible, verified point: check it.
     return sol.success or sol.primal_feasible
@@ -174,7 +192,7 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
             continue
         if stop:
             break
-        i = v.dense_index
+        i = exchange_points(v, s.space.n_tmd)
         add = point_scenarios(s.host, v.dense.axis_names, v.dense.uncertain[i], v.dense.tolerance_factors[i])
         scen = scen.concat(add)
         rounds += 1
@@ -184,5 +202,6 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
         # points first; a gap there already justifies the next exchange, else (loop top) check in full.
         top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
         v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top))
-        status(f"  exchange {rounds}: added {add.where(0)}, {sol.status}, gap at the probed points {v.gap:.2e} 1/s", options)
+        status(f"  exchange {rounds}: added {len(add)} point(s), worst {add.where(0)}, {sol.status}, "
+               f"gap at the probed points {v.gap:.2e} 1/s", options)
     return sol, v, scen, rounds, log

@@ -62,38 +62,58 @@ class UncertainAxis:
 
 @dataclass(frozen=True)
 class ScenarioSet:
-    """N scenarios: uncertain values (N, n_u), host parameter rows (N, n_p), multipliers (N, n_x)."""
+    """N scenarios: uncertain values (N, n_u), host parameter rows (N, n_p), multipliers (N, n_x).
+
+    ``host_matrices`` optionally carries the host's (M, D, K) stacks evaluated once per distinct
+    host point, and ``host_index`` (N,) the row of each scenario in them: the tolerance corners
+    share their host, so a dense grid holds one host matrix per grid point, not per corner.
+    """
 
     axis_names: tuple[str, ...]
     uncertain: np.ndarray
     host_parameters: np.ndarray
     tolerance_factors: np.ndarray
     host_matrices: tuple[np.ndarray, np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
+    host_index: np.ndarray | None = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.host_matrices is not None and self.host_index is None:
+            object.__setattr__(self, "host_index", np.arange(len(self)))
 
     def with_host_matrices(self, host: SymbolicModel) -> "ScenarioSet":
         """The same set carrying the host's (M, D, K) stacks, evaluated once for reuse."""
-        return replace(self, host_matrices=host.matrices_batch(self.host_parameters))
+        return replace(self, host_matrices=host.matrices_batch(self.host_parameters), host_index=np.arange(len(self)))
+
+    def host_stacks(self, host: SymbolicModel) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The host's (M, D, K) of every scenario, shape (N, n, n) each."""
+        if self.host_matrices is None:
+            return host.matrices_batch(self.host_parameters)
+        return tuple(H[self.host_index] for H in self.host_matrices)
 
     def __len__(self) -> int:
         return int(self.host_parameters.shape[0])
 
     def subset(self, index: Sequence[int] | np.ndarray) -> "ScenarioSet":
         idx = np.atleast_1d(np.asarray(index, dtype=int))
-        hm = None if self.host_matrices is None else tuple(H[idx] for H in self.host_matrices)
-        return ScenarioSet(self.axis_names, self.uncertain[idx], self.host_parameters[idx], self.tolerance_factors[idx], hm)
+        hi = None if self.host_matrices is None else self.host_index[idx]
+        return ScenarioSet(self.axis_names, self.uncertain[idx], self.host_parameters[idx], self.tolerance_factors[idx],
+                           self.host_matrices, hi)
 
     def concat(self, other: "ScenarioSet") -> "ScenarioSet":
         if other.axis_names != self.axis_names:
             raise ValueError("scenario sets over different axes")
-        hm = None
+        hm = hi = None
         if self.host_matrices is not None and other.host_matrices is not None:
+            offset = self.host_matrices[0].shape[0]
             hm = tuple(np.concatenate([a, b]) for a, b in zip(self.host_matrices, other.host_matrices))
+            hi = np.concatenate([self.host_index, other.host_index + offset])
         return ScenarioSet(
             self.axis_names,
             np.vstack([self.uncertain, other.uncertain]),
             np.vstack([self.host_parameters, other.host_parameters]),
             np.vstack([self.tolerance_factors, other.tolerance_factors]),
             hm,
+            hi,
         )
 
     def where(self, i: int) -> dict[str, float]:
@@ -124,6 +144,33 @@ def tolerance_corners(relative: Mapping[str, float], n_tmd: int, include_nominal
             f[j] = 1.0 + s * tol
         rows.append(f)
     return np.array(rows)
+
+
+def scenario_corners(relative: Mapping[str, float], n_tmd: int) -> np.ndarray:
+    """The tolerance corners the optimisation carries: every corner for one TMD; for several, each
+    TMD's own corners with the others nominal, plus the corners where every TMD deviates alike
+    (TMDs made in one batch drift together). 4 n + 5 rows instead of 4^n + 1 for two tolerances
+    per TMD; the dense verification still covers every corner, and the exchange loop adds any
+    corner it finds worse."""
+    if n_tmd <= 1:
+        return tolerance_corners(relative, n_tmd)
+    own = tolerance_corners(relative, 1, include_nominal=False)
+    rows = [np.ones(3 * n_tmd)]
+    for i in range(n_tmd):
+        for c in own:
+            f = np.ones(3 * n_tmd)
+            f[3 * i : 3 * i + 3] = c
+            rows.append(f)
+    rows.extend(np.tile(c, n_tmd) for c in own)
+    return _dedupe(np.array(rows))
+
+
+def _dedupe(rows: np.ndarray) -> np.ndarray:
+    keep: list[int] = []
+    for i, r in enumerate(rows):
+        if not any(np.array_equal(r, rows[j]) for j in keep):
+            keep.append(i)
+    return rows[keep]
 
 
 def host_rows(host: SymbolicModel, axis_names: Sequence[str], values: np.ndarray) -> np.ndarray:
@@ -161,8 +208,8 @@ def scenario_product(
     fac = np.tile(corners, (n_p, 1))
     rows = host_rows(host, names, pts)
     # host matrices once per uncertain point (the corners only change the TMDs)
-    mdk = tuple(np.repeat(H, n_c, axis=0) for H in host.matrices_batch(rows))
-    return ScenarioSet(names, unc, np.repeat(rows, n_c, axis=0), fac, mdk)
+    return ScenarioSet(names, unc, np.repeat(rows, n_c, axis=0), fac, host.matrices_batch(rows),
+                       np.repeat(np.arange(n_p), n_c))
 
 
 def point_scenarios(host: SymbolicModel, axis_names: Sequence[str], values: np.ndarray, factors: np.ndarray) -> ScenarioSet:

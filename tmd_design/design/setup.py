@@ -8,9 +8,10 @@ import numpy as np
 
 from ..models import SymbolicModel
 from ..spec.design import DesignSpec
+from . import budget
 from .band import BandProblem
 from .formulation import EpigraphProblem, FormulationOptions
-from .scenarios import ScenarioSet, UncertainAxis, scenario_product, tolerance_corners
+from .scenarios import ScenarioSet, UncertainAxis, scenario_corners, scenario_product, tolerance_corners
 from .space import DesignSpace
 from .verify import Evaluator, Verification, dense_counts, screen_design, verify_design
 
@@ -47,9 +48,12 @@ def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
     space = DesignSpace.build(host, bounds, spec.reference_frequency_hz)
     axes = tuple(UncertainAxis(u.parameter, u.range[0], u.range[1], u.samples, u.sampling) for u in spec.uncertain)
     tol = spec.tolerances.relative()
-    corners = tolerance_corners(tol, space.n_tmd) if spec.tolerances.as_scenarios else np.ones((1, 3 * space.n_tmd))
-    scen = scenario_product(host, axes, corners)
-    counts = tuple(dense_counts(axes, spec.verification.dense_points, spec.verification.dense_points_2d))
+    nominal = np.ones((1, 3 * space.n_tmd))
+    corners = tolerance_corners(tol, space.n_tmd) if spec.tolerances.as_scenarios else nominal
+    scen = scenario_product(host, axes, scenario_corners(tol, space.n_tmd) if spec.tolerances.as_scenarios else nominal)
+    size = host.n_dof + space.n_tmd
+    counts = tuple(dense_counts(axes, budget.dense_points(spec.verification.dense_points, size),
+                                budget.dense_points_2d(spec.verification.dense_points_2d, size)))
     ev = Evaluator(host, space)
     fo = FormulationOptions(
         sigma_scale_per_s=spec.solver.sigma_scale_per_s,

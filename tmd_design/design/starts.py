@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.stats import qmc
 
+from . import budget
 from .setup import Setup
 from .space import DesignSpace
 
@@ -32,8 +33,9 @@ class BoxScreening:
     """A space-filling set over the design box and a LAPACK lower bound of each point's worst case.
 
     ``U`` (N, n_free) in the unit box, ``X`` the designs; ``lower_bound_per_s`` is the worst case
-    over the drift samples at the nominal tolerance corner: exact LAPACK values on a subset of the
-    scenarios, so a lower bound of the point's worst case over every scenario.
+    over the drift samples at the nominal tolerance corner (every k-th sample on a large host,
+    :mod:`.budget`): exact LAPACK values on a subset of the scenarios, so a lower bound of the
+    point's worst case over every scenario.
     """
 
     U: np.ndarray
@@ -51,15 +53,22 @@ def screen_box(s: Setup, count: int, per_axis: int = 5, seed: int = 0, cache: di
     space = s.space
     free = np.flatnonzero(space.free)
     lo, span = space.lower[free], space.upper[free] - space.lower[free]
+    size = s.host.n_dof + space.n_tmd
+    halton = qmc.Halton(d=free.size, seed=seed)
     if per_axis**free.size <= SCREEN_GRID_MAX:
         g = (np.arange(per_axis) + 0.5) / per_axis
         U = np.stack(np.meshgrid(*[g] * free.size, indexing="ij"), axis=-1).reshape(-1, free.size)
-        U = np.vstack([U, qmc.Halton(d=free.size, seed=seed).random(max(count, 8))])
+        U = np.vstack([U, halton.random(max(count, 8))])
+        if budget.screening_points(len(U), size, free.size) < len(U):  # a large host: Halton only
+            U = qmc.Halton(d=free.size, seed=seed).random(budget.screening_points(len(U), size, free.size))
     else:  # a full grid would explode with the TMD count (5^9 designs for 3 TMDs): Halton only
-        U = qmc.Halton(d=free.size, seed=seed).random(max(count, SCREEN_HALTON))
+        U = halton.random(budget.screening_points(max(count, SCREEN_HALTON), size, free.size))
     X = space.expand(lo + span * U)
-    nominal = np.all(s.scenarios.tolerance_factors == 1.0, axis=1)
-    sub = s.scenarios.subset(np.flatnonzero(nominal)) if nominal.any() else s.scenarios
+    nominal = np.flatnonzero(np.all(s.scenarios.tolerance_factors == 1.0, axis=1))
+    if nominal.size == 0:
+        nominal = np.arange(len(s.scenarios))
+    k = budget.screening_drift_stride(size, nominal.size)
+    sub = s.scenarios.subset(np.unique(np.r_[nominal[::k], nominal[-1]]))
     out = BoxScreening(U, X, s.ev.worst(X, sub))
     if cache is not None:
         cache[key] = out

@@ -18,7 +18,14 @@ from .refine import refine_worst
 from .scenarios import DESIGN_VARIABLES, ScenarioSet, UncertainAxis, scenario_product
 from .space import DesignSpace
 
-CHUNK_MATRICES = 20000  # matrices per LAPACK batch: bounds memory at ~60 MB for 3 DOF
+CHUNK_MATRICES = 20000  # at most this many matrices per LAPACK batch
+CHUNK_BYTES = 128 * 2**20  # and about this much memory for a batch's M, D, K and state matrices
+
+
+def chunk_matrices(n_dof: int) -> int:
+    """Matrices per LAPACK batch for n_dof DOFs: 20000 up to 12 DOFs, fewer beyond (memory)."""
+    per = 8 * (3 * n_dof**2 + 2 * (2 * n_dof) ** 2)  # M, D, K and A with its LAPACK copy
+    return int(max(1, min(CHUNK_MATRICES, CHUNK_BYTES // per)))
 
 
 def state_matrices(M: np.ndarray, D: np.ndarray, K: np.ndarray) -> np.ndarray:
@@ -49,7 +56,7 @@ class Evaluator:
     def matrices(self, X: np.ndarray, scen: ScenarioSet) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, D, K) of shape (n_design, n_scenario, n, n) in SI units."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        Mh, Dh, Kh = scen.host_matrices or self.host.matrices_batch(scen.host_parameters)
+        Mh, Dh, Kh = scen.host_stacks(self.host)
         nh, nt = self.host.n_dof, self.space.n_tmd
         n, nd, ns = nh + nt, X.shape[0], len(scen)
         Xe = X[:, None, :] * scen.tolerance_factors[None, :, :]
@@ -81,16 +88,17 @@ class Evaluator:
     def growth(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
         """Spectral abscissa [1/s] of every design (rows) in every scenario (columns)."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        per = max(1, CHUNK_MATRICES // max(1, len(scen)))
+        chunk = chunk_matrices(self.host.n_dof + self.space.n_tmd)
+        per = max(1, chunk // max(1, len(scen)))
         rows = []
         for a in range(0, X.shape[0], per):
-            if len(scen) <= CHUNK_MATRICES:
+            if len(scen) <= chunk:
                 rows.append(self.eigenvalues(X[a : a + per], scen).real.max(axis=-1))
             else:  # one design, many scenarios: chunk the scenarios
                 cols = [
-                    self.eigenvalues(X[a : a + 1], scen.subset(np.arange(b, min(b + CHUNK_MATRICES, len(scen)))))
+                    self.eigenvalues(X[a : a + 1], scen.subset(np.arange(b, min(b + chunk, len(scen)))))
                     .real.max(axis=-1)
-                    for b in range(0, len(scen), CHUNK_MATRICES)
+                    for b in range(0, len(scen), chunk)
                 ]
                 rows.append(np.hstack(cols))
         return np.vstack(rows)
@@ -102,7 +110,7 @@ class Evaluator:
 
 def host_growth(host: SymbolicModel, scen: ScenarioSet) -> np.ndarray:
     """Spectral abscissa of the bare host (no TMD) in each scenario (tolerances ignored)."""
-    M, D, K = scen.host_matrices or host.matrices_batch(scen.host_parameters)
+    M, D, K = scen.host_stacks(host)
     return eigenvalues(state_matrix(M, D, K)).real.max(axis=-1)
 
 

@@ -58,10 +58,22 @@ class TolerancesSpec(Strict):
 
 
 class VerificationSpec(Strict):
-    """Dense LAPACK verification and the exchange loop."""
+    """Dense LAPACK verification and the exchange loop.
 
-    dense_points: int = Field(2001, ge=11)
-    dense_points_2d: int = Field(201, ge=11, description="per axis when there are 2+ uncertain axes")
+    ``dense_points`` (one uncertain axis) and ``dense_points_2d`` (per axis, two or more): a count
+    or ``auto``: 2001 / 201 up to 8 DOFs of host and TMDs, fewer beyond, down to 101 / 31 (the
+    cost of one check grows like the cube of the size; see :mod:`tmd_design.design.budget`).
+    """
+
+    dense_points: int | Literal["auto"] = "auto"
+    dense_points_2d: int | Literal["auto"] = Field("auto", description="per axis when there are 2+ uncertain axes")
+
+    @field_validator("dense_points", "dense_points_2d")
+    @classmethod
+    def _at_least_11(cls, v: int | str) -> int | str:
+        if v != "auto" and v < 11:
+            raise ValueError(f"at least 11 points (or auto), got {v}")
+        return v
     exchange_tolerance_per_s: Positive = 1e-3
     exchange_tolerance_relative: Positive = 1e-4
     max_exchange_rounds: int = Field(8, ge=0, le=50)
