@@ -61,7 +61,7 @@ def _within(name: str, prefix: str) -> bool:
 
 
 def test_spec_imports_only_pydantic_yaml_the_standard_library_and_itself():
-    allowed_third_party = ("pydantic", "yaml")
+    allowed_third_party = ("pydantic", "pydantic_core", "yaml")
     for name in (m for m in MODULES if _within(m, "tmd_design.spec")):
         for imp in _imports(name):
             top = imp.split(".")[0]

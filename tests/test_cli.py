@@ -76,10 +76,11 @@ def test_a_run_failing_midway_keeps_the_old_report(tmp_path, monkeypatch):
         raise RuntimeError("disk full")
 
     monkeypatch.setattr(write_mod, "document", broken)
-    with pytest.raises(RuntimeError):
-        main([str(SEED), "--out", str(out), "--quiet"])
+    # An unexpected error is one line and exit 1 (a batch goes on), never a lost report.
+    assert main([str(SEED), "--out", str(out), "--quiet"]) == 1
     assert (out / "seed_2dof_baseline" / "summary.json").read_bytes() == before
-    assert [p.name for p in out.iterdir()] == ["seed_2dof_baseline"]
+    visible = [p.name for p in out.iterdir() if not p.name.endswith(".lock")]
+    assert visible == ["seed_2dof_baseline"]
 
 
 def test_validate_only_writes_nothing(tmp_path):

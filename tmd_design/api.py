@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from .naming import safe_name
 from .pipeline import ProblemResult, run
 from .progress import RunOptions
 from .spec.loader import Located, load_located
@@ -38,6 +39,8 @@ def _checked(located: Located) -> ProblemFile:
 
 def load(path: str | Path) -> ProblemFile:
     """Load and validate a YAML problem file (raises :class:`ProblemError` with file:line)."""
+    if not isinstance(path, (str, Path)):
+        raise TypeError(f"load: expected a path to a YAML problem file; found {type(path).__name__}")
     return _checked(load_located(path))
 
 
@@ -46,7 +49,12 @@ def from_dict(data: Mapping[str, Any], name: str = "python_problem", base_dir: s
 
     ``base_dir`` is where relative paths (matrix files, signals) are looked up.
     """
-    source = str(Path(base_dir) / f"{name}.yaml")
+    if not isinstance(data, Mapping):
+        raise TypeError(f"from_dict: expected a mapping with a 'model' section (the YAML schema); "
+                        f"found {type(data).__name__}")
+    if not isinstance(name, str) or not name:
+        raise TypeError(f"from_dict: name must be a non-empty string; found {name!r}")
+    source = str(Path(base_dir) / f"{safe_name(name)}.yaml")
     return _checked(Located(data=dict(data), lines={}, source=source))
 
 
@@ -54,6 +62,10 @@ def save(result: ProblemResult, out_root: str | Path = "results") -> Path:
     """Write report.md, report.html, summary.json and figures under ``out_root/NAME/``."""
     from .report.write import write_report
 
+    if not isinstance(result, ProblemResult):
+        raise TypeError(f"save: expected the ProblemResult of ProblemFile.run(); found {type(result).__name__}")
+    if not isinstance(out_root, (str, Path)):
+        raise TypeError(f"save: out_root must be a folder path; found {type(out_root).__name__}")
     return write_report(result, Path(out_root))
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -19,11 +20,23 @@ def _matrix(value, label: str, base_dir: Path) -> np.ndarray:
         if not path.exists():
             raise ProblemError(f"model.{label}: matrix file not found: {path}")
         try:
-            arr = np.load(path) if path.suffix == ".npy" else np.loadtxt(path, delimiter=",", ndmin=2)
+            arr = np.load(path, allow_pickle=False) if path.suffix == ".npy" else np.loadtxt(path, delimiter=",", ndmin=2)
         except Exception as exc:  # noqa: BLE001 - any reader failure is a bad input file
-            raise ProblemError(f"model.{label}: cannot read matrix file {path}: {exc}") from None
+            # The reader's message quotes the offending text: keep where it is, never what it says.
+            reason = re.sub(r"'[^']*'|\"[^\"]*\"", "'...'", str(exc).splitlines()[0] if str(exc) else "")[:200]
+            fmt = "a .npy array" if path.suffix == ".npy" else "comma-separated numbers"
+            raise ProblemError(f"model.{label}: cannot read matrix file {path}: expected {fmt} "
+                               f"({type(exc).__name__}: {reason})") from None
+        if not np.issubdtype(np.asarray(arr).dtype, np.number):
+            raise ProblemError(f"model.{label}: matrix file {path} holds {arr.dtype} values, expected numbers")
+        arr = np.asarray(arr, dtype=float)
+        if not np.all(np.isfinite(arr)):
+            raise ProblemError(f"model.{label}: matrix file {path} holds non-finite values (NaN or inf)")
     else:
-        arr = np.asarray(value, dtype=float)
+        try:
+            arr = np.asarray(value, dtype=float)
+        except ValueError:
+            raise ProblemError(f"model.{label}: expected a square matrix (a list of equal-length rows of numbers)") from None
     if arr.ndim != 2 or arr.shape[0] != arr.shape[1]:
         raise ProblemError(f"model.{label}: expected a square matrix, found shape {arr.shape}")
     return arr

@@ -25,7 +25,10 @@ def _problem_parser() -> argparse.ArgumentParser:
     p.add_argument("problems", nargs="+", type=Path, help="YAML problem file(s)")
     p.add_argument("--out", type=Path, default=Path("results"), help="results root folder (default: results)")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
-    p.add_argument("--validate", action="store_true", help="check the problem file(s) without running")
+    p.add_argument("--validate", action="store_true",
+                   help="check the problem file(s) without solving: schema, files, the built model, every name")
+    p.add_argument("--allow-outside-paths", action="store_true",
+                   help="let matrix and signal paths point outside the problem file's folder tree")
     p.add_argument("--executor", choices=("serial", "processes", "dask"),
                    help="where maps and Monte Carlo studies evaluate (overrides the YAML); with several "
                    "problems and --workers > 1, the problems themselves run in parallel there")
@@ -37,16 +40,18 @@ def _problem_parser() -> argparse.ArgumentParser:
 
 def run_one(path: Path, args: argparse.Namespace) -> int:
     from .pipeline import run
+    from .pipeline.preflight import preflight
     from .report.write import write_report
     from .spec.loader import ProblemError
     from .spec.problem import load_problem, physics_warnings
 
-    options = RunOptions(quiet=args.quiet)
+    options = RunOptions(quiet=args.quiet, allow_outside_paths=getattr(args, "allow_outside_paths", False))
     try:
         problem, located = load_problem(path)
         for key_path, msg in physics_warnings(problem):
             print(f"{located.where(key_path)}: warning: {msg}", file=sys.stderr)
         if args.validate:
+            preflight(problem, located, options)  # files, the built model and every name, no solve
             if not args.quiet:
                 print(f"{path}: valid", file=sys.stderr)
             return EXIT_OK
@@ -54,6 +59,10 @@ def run_one(path: Path, args: argparse.Namespace) -> int:
     except ProblemError as exc:
         print(str(exc), file=sys.stderr)
         return EXIT_INPUT
+    except (MemoryError, RecursionError, OverflowError) as exc:
+        print(f"{path}: the problem is too large for this machine or its numbers overflow "
+              f"({type(exc).__name__}); reduce points, samples or ranges. Earlier reports are kept.", file=sys.stderr)
+        return EXIT_FAILED
     folder = write_report(result, args.out)
     if not args.quiet:
         print(f"{path}: {result.status}; report in {folder}/report.md", file=sys.stderr)
@@ -62,11 +71,29 @@ def run_one(path: Path, args: argparse.Namespace) -> int:
     return EXIT_OK if result.ok else EXIT_FAILED
 
 
-def _run_task(task: tuple[str, str, bool, bool]) -> int:
+def run_guarded(path: Path, args: argparse.Namespace) -> int:
+    """:func:`run_one`, with an unexpected error turned into one line and exit 1, so one broken
+    problem neither prints a traceback nor stops the rest of a batch (``TMD_DESIGN_DEBUG=1`` re-raises)."""
+    import os
+
+    try:
+        return run_one(path, args)
+    except KeyboardInterrupt:
+        raise
+    except Exception as exc:
+        if os.environ.get("TMD_DESIGN_DEBUG"):
+            raise
+        text = str(exc).splitlines()[0][:300] if str(exc) else ""
+        print(f"{path}: internal error, run failed: {type(exc).__name__}: {text} "
+              "(earlier reports are kept; TMD_DESIGN_DEBUG=1 shows the traceback)", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def _run_task(task: tuple[str, str, bool, bool, bool]) -> int:
     """One problem of a parallel batch (a module-level function, so workers can unpickle it)."""
-    path, out, quiet, validate = task
-    ns = argparse.Namespace(out=Path(out), quiet=quiet, validate=validate, executor=None)
-    return run_one(Path(path), ns)
+    path, out, quiet, validate, outside = task
+    ns = argparse.Namespace(out=Path(out), quiet=quiet, validate=validate, executor=None, allow_outside_paths=outside)
+    return run_guarded(Path(path), ns)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -77,6 +104,17 @@ def main(argv: list[str] | None = None) -> int:
 
         return main_identify(argv[1:])
     args = _problem_parser().parse_args(argv)
+    if args.workers is not None and args.workers < 1:
+        print(f"--workers: expected a positive number of workers; found {args.workers}", file=sys.stderr)
+        return EXIT_INPUT
+    if not args.validate:
+        from .report.output import check_writable
+
+        try:  # before any computation: a run must not end in an unwritable folder
+            check_writable(args.out)
+        except OSError as exc:
+            print(f"--out {args.out}: cannot write reports there ({exc.strerror or exc})", file=sys.stderr)
+            return EXIT_INPUT
     kind = "dask" if args.scheduler else args.executor
     executor = None
     if kind is not None:
@@ -90,11 +128,11 @@ def main(argv: list[str] | None = None) -> int:
     try:
         if executor is not None and len(args.problems) > 1 and kind != "serial":
             # Whole problems are the tasks; inside each, work runs serially (no nested pools).
-            tasks = [(str(p), str(args.out), args.quiet, args.validate) for p in args.problems]
+            tasks = [(str(p), str(args.out), args.quiet, args.validate, args.allow_outside_paths) for p in args.problems]
             codes = executor.map(_run_task, tasks, None, "problems")
         else:
             args.executor = executor
-            codes = [run_one(path, args) for path in args.problems]
+            codes = [run_guarded(path, args) for path in args.problems]
     finally:
         if executor is not None:
             executor.close()

@@ -12,6 +12,8 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from .naming import safe_name
 from typing import Any
 
 import numpy as np
@@ -66,7 +68,7 @@ class Context:
 
     @property
     def name(self) -> str:
-        return self.problem.name or Path(self.source).stem
+        return safe_name(self.problem.name or Path(self.source).stem)
 
     @property
     def base_dir(self) -> Path:

@@ -128,8 +128,10 @@ class DaskExecutor(Executor):
             cluster = LocalCluster(n_workers=n_workers or available_cores(), processes=True,
                                    threads_per_worker=1, dashboard_address=None)
             self._own_cluster = cluster
+        if address is not None:
+            probe_scheduler(address)
         self.address = address if address is not None else cluster.scheduler_address
-        self.client = Client(address if address is not None else cluster)
+        self.client = Client(address if address is not None else cluster, timeout=SCHEDULER_TIMEOUT_S)
 
     @property
     def n_workers(self) -> int:
@@ -152,6 +154,26 @@ class DaskExecutor(Executor):
         if self._own_cluster is not None:
             self._own_cluster.close()
             self._own_cluster = None
+
+
+SCHEDULER_TIMEOUT_S = 5.0
+
+
+def probe_scheduler(address: str, timeout_s: float = 3.0) -> None:
+    """Fail within ``timeout_s`` when nothing listens at ``tcp://HOST:PORT`` (Dask's own connect
+    timeout is 30 s); the same message from the CLI flag and the YAML key."""
+    import socket
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(address if "://" in address else f"tcp://{address}")
+    if parts.scheme not in ("tcp", "tls") or not parts.hostname or parts.port is None:
+        raise ValueError(f"scheduler address {address!r}: expected tcp://HOST:PORT")
+    try:
+        socket.create_connection((parts.hostname, parts.port), timeout=timeout_s).close()
+    except OSError as exc:
+        raise OSError(f"no Dask scheduler answers at {address} within {timeout_s:g} s "
+                      f"({exc.strerror or type(exc).__name__}); start one with 'dask scheduler' or "
+                      "use executor processes") from None
 
 
 def make_executor(kind: ExecutorKind = "processes", n_workers: int | None = None,

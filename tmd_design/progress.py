@@ -18,6 +18,7 @@ class RunOptions:
 
     quiet: bool = False
     processes: int = 1
+    allow_outside_paths: bool = False  # input files outside the problem's folder tree (CLI flag)
 
 
 def progress(iterable: Iterable[T], desc: str, options: RunOptions, total: int | None = None) -> Iterator[T]:

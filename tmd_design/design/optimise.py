@@ -55,8 +55,9 @@ def exchange_points(v: Verification, n_tmd: int) -> np.ndarray:
 
 
 def solver_ok(sol: NLPSolution) -> bool:
-    # Restoration_Failed / max-iterations can still end on a feasible, verified point: check it.
-    return sol.success or sol.primal_feasible
+    """Only IPOPT's own success statuses count: a point where IPOPT stopped for another reason
+    (iteration limit, restoration failure, invalid number) is reported, never ``verified``."""
+    return bool(sol.success)
 
 
 def converged(v: Verification, spec: DesignSpec) -> bool:

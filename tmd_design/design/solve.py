@@ -111,10 +111,18 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
         if screened is not None:
             found = _recover(s, objective, found, [(screened.x, screened.worst_case_growth_rate)], options, clock)
         sol, v, scen, rounds, log = found
-        verified = converged(v, spec) and solver_ok(sol)
+        finite = bool(np.isfinite(v.worst_case_growth_rate) and np.all(np.isfinite(sol.x)))
+        verified = finite and converged(v, spec) and solver_ok(sol)
+        # The margin is the target of every objective: a min-max optimum above -margin (an unstable
+        # design when the margin is 0) is a failed target, not a design.
+        feasible = finite and v.worst_case_growth_rate <= -spec.margin_per_s + FEASIBILITY_SLACK_PER_S
         if not verified:
-            notes.append(f"not verified: status {sol.status}, dense-sampled gap {v.gap:.3g} 1/s")
-        r = _result(s, objective, sol, v, scen, rounds, log, clock, t0, True, verified, notes, baselines, report)
+            notes.append(f"not verified: status {sol.status}, dense-sampled gap {v.gap:.3g} 1/s"
+                         + ("" if finite else "; non-finite result"))
+        if not feasible:
+            notes.append(f"verified worst case {v.worst_case_growth_rate:.4g} 1/s misses the target -margin "
+                         f"{-spec.margin_per_s:g} 1/s")
+        r = _result(s, objective, sol, v, scen, rounds, log, clock, t0, feasible, verified, notes, baselines, report)
         return _with_optimality(s, r, screening, screened, baselines) if report else r
     if minmax is None:
         minmax = run_objective(s, "min_max_growth", options, report=False, witness=True, cache=cache)
@@ -128,7 +136,8 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
     if screened is not None:
         found = _recover(s, objective, found, [(screened.x, screened.worst_case_growth_rate)], options, clock)
     sol, v, scen, rounds, log = found
-    feasible = v.worst_case_growth_rate <= limit
+    finite = bool(np.isfinite(v.worst_case_growth_rate) and np.all(np.isfinite(sol.x)))
+    feasible = finite and v.worst_case_growth_rate <= limit
     verified = feasible and converged(v, spec) and solver_ok(sol)
     if not feasible:
         notes.append(f"verified worst case {v.worst_case_growth_rate:.4f} 1/s violates -margin {-spec.margin_per_s} 1/s")

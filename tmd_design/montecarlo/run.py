@@ -7,11 +7,18 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from ..executors import Executor, ProcessExecutor, SerialExecutor, make_executor, spectral_abscissa_batch
 from ..core import tmd_parameter_names, tmd_ratios
+from ..executors import (
+    Executor,
+    ProcessExecutor,
+    SerialExecutor,
+    make_executor,
+    spectral_abscissa_batch,
+)
 from ..parameters import DRIFT, RATIOS, ParameterSpace
 from ..progress import RunOptions, status
 from ..recipe import cached_space, recipe_from_space
+from ..spec.loader import ProblemError
 from ..spec.montecarlo import MonteCarloSpec
 from ..stability import neutral_tolerance, spectral_abscissa
 from .result import DesignOutcome, MonteCarloResult
@@ -41,7 +48,10 @@ def design_value(space: ParameterSpace, name: str, overrides: Mapping[str, float
 def _executor(spec: MonteCarloSpec, options: RunOptions) -> Executor:
     if spec.executor is not None:
         e = spec.executor
-        return make_executor(e.kind, e.workers, e.scheduler)
+        try:
+            return make_executor(e.kind, e.workers, e.scheduler)
+        except (OSError, ValueError) as exc:
+            raise ProblemError(f"studies '{spec.name}'.executor: {exc}") from None
     return ProcessExecutor(options.processes) if options.processes > 1 else SerialExecutor()
 
 

@@ -5,15 +5,13 @@ from __future__ import annotations
 
 import time
 
-from ..build import build_host
-from ..context import Context
 from ..progress import RunOptions, status
 from ..spec.loader import Located, ProblemError
 from ..spec.problem import Problem
 from .concurrent import Pending
 from .result import ModelSummary, ProblemResult, Section
 from .stages import STAGES
-from .validate import check_names
+from .preflight import preflight
 
 
 def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), executor=None) -> ProblemResult:
@@ -22,9 +20,7 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
     ``executor`` (see :mod:`tmd_design.executors`) overrides the executors named in the problem.
     """
     t0 = time.perf_counter()
-    host = build_host(problem.model, located.source_dir)
-    ctx = Context.initial(problem, located.source, host, options, executor)
-    check_names(problem, ctx, located)
+    host, ctx = preflight(problem, located, options, executor)
     timings = {"build_model": time.perf_counter() - t0}
     done: dict[str, tuple] = {}  # stage key -> (stage, result)
     pending: list[Pending] = []

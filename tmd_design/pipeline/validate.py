@@ -21,9 +21,39 @@ def _study_names(i: int, s) -> list[tuple[tuple, str]]:
     return out + [(("studies", i, "set", k), k) for k in s.set]
 
 
+# The physical sign of a parameter from its unit suffix or name (the same checks the model section's
+# schema applies to its own values, here for ``set:`` overrides).
+_POSITIVE = ("_kg", "_N_per_m", "mass_ratio", "tuning_ratio", "_hz", "stiffness_scale", "_drift")
+_NONNEGATIVE = ("_N_s_per_m", "damping_ratio", "mu")
+
+
+def physical_error(name: str, value: float) -> str | None:
+    """Why ``value`` is not physical for parameter ``name`` (None when it is)."""
+    if any(name.endswith(s) for s in _POSITIVE) and not value > 0:
+        return f"{name} must be > 0; found {value:g}"
+    if any(name.endswith(s) for s in _NONNEGATIVE) and not value >= 0:
+        return f"{name} must be >= 0; found {value:g}"
+    return None
+
+
+def _override_values(i: int, s) -> list[tuple[tuple, str, float]]:
+    out = [(("studies", i, "set", k), k, v) for k, v in s.set.items()]
+    if s.kind == "sweep":
+        out += [(("studies", i, "overlays", j, "set", k), k, v) for j, ov in enumerate(s.overlays) for k, v in ov.set.items()]
+    if s.kind == "monte_carlo":
+        out += [(("studies", i, "designs", d, k), k, v) for d, ov in s.designs.items() for k, v in ov.items()]
+    return out
+
+
 def check_names(problem: Problem, ctx: Context, located: Located) -> None:
-    """Raise :class:`ProblemError` listing every unknown parameter name of the studies."""
+    """Raise :class:`ProblemError` listing every unknown parameter name of the studies and every
+    unphysical ``set:`` override (a negative mass, a zero stiffness)."""
     errors = []
+    for i, s in enumerate(problem.studies):
+        for path, name, value in _override_values(i, s):
+            why = physical_error(name, float(value))
+            if why:
+                errors.append(f"{located.where(path)}: {dotted(path)}: {why}")
     for i, s in enumerate(problem.studies):
         try:
             space = study_space(s, ctx, i)

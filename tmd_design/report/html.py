@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import base64
+import html
 import re
 from pathlib import Path
 
 import markdown
+import nh3
 
 CSS = """
 body { font-family: -apple-system, Segoe UI, Helvetica, Arial, sans-serif; max-width: 980px;
@@ -21,18 +23,30 @@ h1 { border-bottom: 2px solid #333; } h2 { border-bottom: 1px solid #aaa; margin
 """
 
 
-def to_html(md_text: str, base_dir: Path, title: str) -> str:
-    """Render Markdown to HTML with every local PNG figure embedded, so one file travels alone."""
+# What Markdown of a report produces; anything else in the text (a <script> in a description) is
+# removed by nh3's allow-list sanitiser rather than passed through.
+ALLOWED_TAGS = {"a", "p", "h1", "h2", "h3", "h4", "h5", "h6", "table", "thead", "tbody", "tr", "th", "td",
+                "ul", "ol", "li", "code", "pre", "em", "strong", "img", "br", "hr", "blockquote", "sub", "sup"}
+ALLOWED_ATTRIBUTES = {"img": {"src", "alt", "title"}, "a": {"href", "title"}, "th": {"align", "style"},
+                      "td": {"align", "style"}, "h2": {"id"}, "h3": {"id"}}
+
+
+def to_html(md_text: str, base_dir: Path, title: str, figures: str = "figures") -> str:
+    """Render Markdown to sanitised HTML; PNG figures of the report's own ``figures`` folder are
+    embedded (base64) so one file travels alone, and every other image source is dropped."""
     body = markdown.markdown(md_text, extensions=["tables", "fenced_code"])
+    body = nh3.clean(body, tags=ALLOWED_TAGS, attributes=ALLOWED_ATTRIBUTES, url_schemes={"http", "https"},
+                     link_rel=None)
+    fig_root = (Path(base_dir) / figures).resolve()
 
     def inline(match: re.Match) -> str:
-        src = match.group(1)
-        path = base_dir / src
-        if not path.exists():
-            return match.group(0)
+        src = html.unescape(match.group(1))
+        path = (Path(base_dir) / src).resolve()
+        if path.parent != fig_root or path.suffix != ".png" or not path.is_file():
+            return 'src=""'
         data = base64.b64encode(path.read_bytes()).decode("ascii")
         return f'src="data:image/png;base64,{data}"'
 
-    body = re.sub(r'src="([^"]+\.png)"', inline, body)
-    return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{title}</title>"
+    body = re.sub(r'src="([^"]*)"', inline, body)
+    return (f"<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
             f"<style>{CSS}</style></head><body>\n{body}\n</body></html>\n")

@@ -10,7 +10,7 @@ from pathlib import Path
 from .figures import Figures
 from .html import to_html
 from .markdown import document
-from .output import atomic_directory
+from .output import atomic_directory, inside
 from .summary import summary
 
 FIG_DIR = "figures"
@@ -21,10 +21,12 @@ def write_report(result, out_root: Path) -> Path:
 
     A failed run (a solve that did not meet its target, an infeasible design) writes its
     diagnostic report to ``NAME.failed/`` instead, so an earlier good report is never replaced by
-    a failure; a later successful run removes the stale ``.failed`` folder.
+    a failure; a later successful run removes the stale ``.failed`` folder. Both folders are direct
+    children of ``out_root`` under a sanitised name (:func:`~tmd_design.report.output.safe_name`).
     """
-    good = Path(out_root) / result.name
-    target = good if result.ok else good.with_name(result.name + ".failed")
+    good = inside(Path(out_root), result.name)
+    failed = inside(Path(out_root), good.name + ".failed")
+    target = good if result.ok else failed
     with atomic_directory(target) as tmp:
         fig_dir = tmp / FIG_DIR
         fig_dir.mkdir()
@@ -36,5 +38,5 @@ def write_report(result, out_root: Path) -> Path:
         (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
     if result.ok:
-        shutil.rmtree(good.with_name(result.name + ".failed"), ignore_errors=True)
+        shutil.rmtree(failed, ignore_errors=True)
     return target

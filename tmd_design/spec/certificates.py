@@ -34,7 +34,7 @@ class CertificatesSpec(Strict):
     range: Range = (0.7, 1.3)
     reference_omega_rad_per_s: Positive | None = None  # None: the problem's reference frequency
     decay_rate_rtol: Annotated[float, Field(gt=0.0, lt=0.5)] = 1e-7
-    grid_points: Annotated[int, Field(ge=0)] = 20001  # LAPACK reference grid; 0 disables it
+    grid_points: Annotated[int, Field(ge=0, le=2_000_001)] = 20001  # LAPACK reference grid; 0 disables it
     frozen_max_half_width: Annotated[float, Field(gt=0.0, lt=1.0)] = 0.9
     lmi: LMICertificateSpec = LMICertificateSpec()
 

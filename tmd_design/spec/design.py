@@ -57,6 +57,10 @@ class TolerancesSpec(Strict):
         return {"mass_ratio": self.mass_ratio, "tuning_ratio": self.tuning_ratio, "damping_ratio": self.damping_ratio}
 
 
+MAX_DENSE_POINTS = 100_001
+MAX_DENSE_POINTS_2D = 1001
+
+
 class VerificationSpec(Strict):
     """Dense LAPACK verification and the exchange loop.
 
@@ -70,9 +74,13 @@ class VerificationSpec(Strict):
 
     @field_validator("dense_points", "dense_points_2d")
     @classmethod
-    def _at_least_11(cls, v: int | str) -> int | str:
+    def _at_least_11(cls, v: int | str, info) -> int | str:
         if v != "auto" and v < 11:
             raise ValueError(f"at least 11 points (or auto), got {v}")
+        cap = MAX_DENSE_POINTS if info.field_name == "dense_points" else MAX_DENSE_POINTS_2D
+        if v != "auto" and v > cap:
+            raise ValueError(f"at most {cap} points (or auto), got {v}: each point is an eigenvalue problem per "
+                             "scenario, and the grid of a 2-axis drift is the square of this")
         return v
     exchange_tolerance_per_s: Positive = 1e-3
     exchange_tolerance_relative: Positive = 1e-4

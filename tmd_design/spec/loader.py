@@ -8,6 +8,7 @@ a did-you-mean suggestion from the fields the schema allows at that place.
 from __future__ import annotations
 
 import difflib
+import re
 import types
 import typing
 from collections.abc import Mapping
@@ -63,8 +64,41 @@ class Located:
         return f"{self.source}:{line}" if line else self.source
 
 
-def _construct(node: yaml.Node, path: tuple, lines: dict, source: str, scalars: yaml.SafeLoader) -> Any:
+# Bounds that keep a hostile file from exhausting the machine before validation: a 10-line
+# "billion laughs" alias bomb expands to billions of nodes, and a legal field can hold a huge list.
+MAX_FILE_BYTES = 2_000_000
+MAX_NODES = 200_000
+MAX_ALIASES = 100
+MAX_DEPTH = 40
+
+
+class _Budget:
+    def __init__(self, source: str) -> None:
+        self.source, self.nodes, self.seen, self.aliases = source, 0, set(), 0
+
+    def visit(self, node: yaml.Node, path: tuple) -> None:
+        self.nodes += 1
+        line = node.start_mark.line + 1
+        if len(path) > MAX_DEPTH:
+            raise ProblemError(f"{self.source}:{line}: {dotted(path[:3])}...: nested deeper than {MAX_DEPTH} levels; "
+                               "a problem file is a few levels of sections")
+        if self.nodes > MAX_NODES:
+            raise ProblemError(f"{self.source}:{line}: more than {MAX_NODES} values after expanding aliases; "
+                               "put large data in matrix or signal files")
+        if isinstance(node, (yaml.MappingNode, yaml.SequenceNode)):
+            if id(node) in self.seen:
+                self.aliases += 1
+                if self.aliases > MAX_ALIASES:
+                    raise ProblemError(f"{self.source}:{line}: more than {MAX_ALIASES} alias uses (*name); "
+                                       "write the values out or use fewer aliases")
+            self.seen.add(id(node))
+
+
+def _construct(node: yaml.Node, path: tuple, lines: dict, source: str, scalars: yaml.SafeLoader,
+               budget: _Budget | None = None) -> Any:
     """Plain data from a node tree, recording lines; duplicate keys are errors, not overwrites."""
+    budget = budget or _Budget(source)
+    budget.visit(node, path)
     lines.setdefault(path, node.start_mark.line + 1)
     if isinstance(node, yaml.MappingNode):
         out: dict = {}
@@ -79,11 +113,16 @@ def _construct(node: yaml.Node, path: tuple, lines: dict, source: str, scalars: 
                     f"(first given on line {lines[path + (key,)]}); remove one of them"
                 )
             lines[path + (key,)] = knode.start_mark.line + 1
-            out[key] = _construct(vnode, path + (key,), lines, source, scalars)
+            out[key] = _construct(vnode, path + (key,), lines, source, scalars, budget)
         return out
     if isinstance(node, yaml.SequenceNode):
-        return [_construct(v, path + (i,), lines, source, scalars) for i, v in enumerate(node.value)]
+        return [_construct(v, path + (i,), lines, source, scalars, budget) for i, v in enumerate(node.value)]
+    if node.tag == "tag:yaml.org,2002:str" and node.style is None and _YAML12_FLOAT.match(node.value):
+        return float(node.value)  # YAML 1.2 reads 1e-3 as a number; PyYAML (YAML 1.1) as a string
     return scalars.construct_object(node, deep=True)
+
+
+_YAML12_FLOAT = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
 
 
 def load_located(path: Path | str) -> Located:
@@ -94,13 +133,35 @@ def load_located(path: Path | str) -> Located:
         raise ProblemError(f"{source}: file not found")
     if path.is_dir():
         raise ProblemError(f"{source}: is a directory, expected a YAML problem file")
+    check_regular_file(path, MAX_FILE_BYTES, "a YAML problem file")
     text = path.read_text(encoding="utf-8", errors="replace")
     return parse_located(text, source)
 
 
+def check_regular_file(path: Path, max_bytes: int, what: str) -> None:
+    """Refuse FIFOs, devices and oversize files before reading (they hang or exhaust memory)."""
+    import stat
+
+    try:
+        st = path.stat()
+    except OSError as exc:
+        raise ProblemError(f"{path}: cannot read ({exc.strerror})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ProblemError(f"{path}: not a regular file (a pipe, device or socket); expected {what}")
+    if st.st_size > max_bytes:
+        raise ProblemError(f"{path}: {st.st_size / 1e6:.1f} MB is larger than the {max_bytes / 1e6:.0f} MB "
+                           f"allowed for {what}")
+
+
 def parse_located(text: str, source: str) -> Located:
+    if len(text) > MAX_FILE_BYTES:
+        raise ProblemError(f"{source}: {len(text) / 1e6:.1f} MB of YAML is larger than the "
+                           f"{MAX_FILE_BYTES / 1e6:.0f} MB allowed; put large data in matrix or signal files")
     try:
         node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except RecursionError:
+        raise ProblemError(f"{source}: nested deeper than {MAX_DEPTH} levels; a problem file is a few levels "
+                           "of sections") from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f":{mark.line + 1}" if mark else ""
@@ -239,6 +300,10 @@ def _message(err: dict, located: Located, root: type[BaseModel]) -> str:
     kind = err["type"]
     if kind == "missing" and loc:
         path = path + (loc[-1],)
+    if kind == "strict_number":
+        ctx = err["ctx"]
+        path = path + (ctx["field"],)
+        return f"{located.where(path)}: {dotted(path)}: {ctx['why']}"
     where = located.where(path)
     key = dotted(path) or "<top>"
     if kind == "extra_forbidden":

@@ -71,6 +71,11 @@ class ExecutorSpec(Strict):
         return self
 
 
+# Every sample's parameters and growth rates are kept for the report (histograms, influence); at
+# 2e6 samples that is about 0.2 GB per design on a 10-parameter study.
+MAX_SAMPLES = 2_000_000
+
+
 class MonteCarloSpec(Strict):
     """Probability of instability under parameter scatter, for one or more designs.
 
@@ -82,7 +87,7 @@ class MonteCarloSpec(Strict):
 
     kind: Literal["monte_carlo"]
     name: Name
-    samples: Annotated[int, Field(ge=10, le=100_000_000)] = 10000
+    samples: Annotated[int, Field(ge=10, le=MAX_SAMPLES)] = 10000
     random_seed: Annotated[int, Field(ge=0)] = 0
     parameters: Annotated[list[UncertainParameter], Field(min_length=1)]
     correlation: list[list[Finite]] | None = None

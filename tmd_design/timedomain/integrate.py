@@ -169,8 +169,19 @@ def _output_grid(duration_s: float, w: float, options: IntegratorOptions) -> np.
     if options.output_points is not None:
         n_out = int(options.output_points)
     else:
-        n_out = int(math.ceil(duration_s * w / (2 * math.pi) * options.samples_per_period)) + 1
+        periods = duration_s * w / (2 * math.pi)
+        if not math.isfinite(periods) or periods * options.samples_per_period > MAX_OUTPUT_POINTS:
+            raise ValueError(
+                f"duration_s {duration_s:g} s is {periods:.3g} periods at {w / (2 * math.pi):.4g} Hz: "
+                f"{periods * options.samples_per_period:.3g} output points would need about "
+                f"{periods * options.samples_per_period * 8 * 2 * 8 / 2**30:.3g} GiB; at most {MAX_OUTPUT_POINTS:.0e} "
+                "points (shorten duration_s or lower samples_per_period)")
+        n_out = int(math.ceil(periods * options.samples_per_period)) + 1
     return np.linspace(0.0, duration_s, max(n_out, 2))
+
+
+# Output points of one integration (the states at every output time are kept for the report).
+MAX_OUTPUT_POINTS = 5_000_000
 
 
 def _scaled_system(n: int, w: float, accel, signals) -> tuple[dict, dict[str, ca.Function]]:
