@@ -41,7 +41,8 @@ def outcome(section: DesignStudy) -> Outcome:
                             f"dense worst case {res.worst_case_growth_rate:.4g} 1/s")
         elif not res.feasible:
             messages.append(f"design {res.objective}: no design within the bounds meets spectral abscissa <= "
-                            f"-{res.margin_per_s:g} 1/s in every scenario; best found {res.worst_case_growth_rate:.4g} 1/s")
+                            f"{-res.margin_per_s if res.margin_per_s else 0.0:g} 1/s in every scenario; best found "
+                            f"{res.worst_case_growth_rate:.4g} 1/s")
         if res.optimality is not None and not res.optimality.passed:
             messages.append(f"design {res.objective}: not the best design found: {res.optimality.reason} "
                             "(set design.search: local to accept a local design)")

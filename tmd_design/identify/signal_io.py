@@ -37,12 +37,17 @@ def load_signal(
     if not path.is_file():
         raise SignalError(f"{path}: signal file not found")
     suffix = path.suffix.lower()
-    if suffix == ".wav":
-        t, x, name = _load_wav(path, channel, sample_rate_hz)
-    elif suffix in (".csv", ".txt"):
-        t, x, name = _load_csv(path, channel, sample_rate_hz)
-    else:
+    readers = {".wav": _load_wav, ".csv": _load_csv, ".txt": _load_csv}
+    if suffix not in readers:
         raise SignalError(f"{path}: unsupported signal format {suffix!r} (use .csv or .wav)")
+    try:
+        t, x, name = readers[suffix](path, channel, sample_rate_hz)
+    except SignalError:
+        raise
+    except Exception as exc:  # noqa: BLE001 - a malformed file in any other way: say what, not its content
+        kind = "WAV" if suffix == ".wav" else "CSV"
+        raise SignalError(f"{path}: not a readable {kind} signal ({type(exc).__name__}); check that the file "
+                          f"is complete and {'has at least one channel' if kind == 'WAV' else 'has equal-length numeric rows'}") from None
     if x.size < MIN_SAMPLES:
         raise SignalError(f"{path}: only {x.size} samples, at least {MIN_SAMPLES} are needed")
     return t, x, name
@@ -76,6 +81,10 @@ def _load_csv(
         raise SignalError(f"{path}: no data rows after the header")
     rows = list(csv.reader(lines))
     header = [h.strip() for h in rows[0]]
+    ragged = next((i for i, r in enumerate(rows[1:], start=2) if len(r) != len(header)), None)
+    if ragged is not None:
+        raise SignalError(f"{path}: data row {ragged} has {len(rows[ragged - 1])} values, the header has "
+                          f"{len(header)} columns")
     try:
         data = np.array([[float(v) for v in r] for r in rows[1:]], dtype=float)
     except ValueError:

@@ -86,9 +86,16 @@ class Strict(BaseModel):
         return data
 
 
+# No physical input of this tool comes near 1e15 in SI units (FE stiffness entries are ~1e9 N/m);
+# larger values only overflow squares and products further on (1e300 Hz, a -1e300 bound).
+MAX_MAGNITUDE = 1e15
+
+
 def _finite(x: float) -> float:
     if not math.isfinite(x):
         raise ValueError(f"expected a finite number, found {x}")
+    if abs(x) > MAX_MAGNITUDE:
+        raise ValueError(f"expected a magnitude below {MAX_MAGNITUDE:g} (SI units), found {x:g}")
     return x
 
 

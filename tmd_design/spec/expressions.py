@@ -31,14 +31,28 @@ def _fail(text: str, node: ast.AST, why: str) -> ExpressionError:
     )
 
 
+# An input expression is a forcing law of a few terms; these bounds keep a hostile one (a 5000-term
+# sum, deep parentheses) from exhausting the parser's recursion or the CasADi graph.
+MAX_CHARS = 2000
+MAX_NODES = 400
+
+
 def _parse(text: str) -> tuple[str, ast.Expression]:
     if not isinstance(text, str) or not text.strip():
         raise ExpressionError(f"expression must be a non-empty string, found {text!r}")
     src = text.strip()
+    if len(src) > MAX_CHARS:
+        raise ExpressionError(f"expression of {len(src)} characters: at most {MAX_CHARS} are allowed")
     try:
-        return src, ast.parse(src, mode="eval")
+        tree = ast.parse(src, mode="eval")
     except SyntaxError as exc:
-        raise ExpressionError(f"expression {text!r}: syntax error: {exc.msg}") from None
+        raise ExpressionError(f"expression {src[:60]!r}: syntax error: {exc.msg}") from None
+    except (RecursionError, MemoryError):
+        raise ExpressionError(f"expression {src[:60]!r}...: nested too deeply") from None
+    n = sum(1 for _ in ast.walk(tree))
+    if n > MAX_NODES:
+        raise ExpressionError(f"expression {src[:60]!r}...: {n} terms, at most {MAX_NODES} are allowed")
+    return src, tree
 
 
 def build(text: str, names: Mapping[str, Any], functions: Mapping[str, Callable], binary: Callable[[type, Any, Any], Any]):
@@ -56,7 +70,13 @@ def build(text: str, names: Mapping[str, Any], functions: Mapping[str, Callable]
         if isinstance(node, ast.Constant):
             if isinstance(node.value, bool) or not isinstance(node.value, (int, float)):
                 raise _fail(src, node, "only numeric constants are allowed")
-            return float(node.value)
+            try:
+                value = float(node.value)
+            except OverflowError:
+                raise _fail(src, node, "number too large for a float") from None
+            if not math.isfinite(value):
+                raise _fail(src, node, "number too large for a float")
+            return value
         if isinstance(node, ast.Name):
             if node.id in names:
                 return names[node.id]
@@ -89,9 +109,29 @@ class _Shape:
         return self
 
 
+_FOLD = {ast.Add: lambda a, b: a + b, ast.Sub: lambda a, b: a - b, ast.Mult: lambda a, b: a * b,
+         ast.Div: lambda a, b: a / b, ast.Pow: lambda a, b: a ** b}
+
+
 def check_expression(text: str, symbols: tuple[str, ...] = ()) -> str:
-    """Validate ``text`` against the grammar (names ``t``, ``pi`` and ``symbols``); returns it."""
+    """Validate ``text`` against the grammar (names ``t``, ``pi`` and ``symbols``); returns it.
+
+    Constant parts are folded in floating point, so ``1/0``, ``10**400`` or ``9**9**9`` are input
+    errors here rather than an infinite forcing (or an overflow) at run time.
+    """
     shape = _Shape()
     names = {"t": shape, "pi": math.pi, **{s: shape for s in symbols}}
-    build(text, names, {f: (lambda *a: shape) for f in FUNCTION_ARITY}, lambda op, a, b: shape)
+
+    def binary(op, a, b):
+        if isinstance(a, _Shape) or isinstance(b, _Shape):
+            return shape
+        try:
+            value = _FOLD[op](a, b)
+        except (ZeroDivisionError, OverflowError) as exc:
+            raise ExpressionError(f"expression {text[:60]!r}: a constant part fails ({exc})") from None
+        if isinstance(value, complex) or not math.isfinite(value):
+            raise ExpressionError(f"expression {text[:60]!r}: a constant part is not a finite real number")
+        return value
+
+    build(text, names, {f: (lambda *a: shape) for f in FUNCTION_ARITY}, binary)
     return text

@@ -119,7 +119,11 @@ def _construct(node: yaml.Node, path: tuple, lines: dict, source: str, scalars: 
         return [_construct(v, path + (i,), lines, source, scalars, budget) for i, v in enumerate(node.value)]
     if node.tag == "tag:yaml.org,2002:str" and node.style is None and _YAML12_FLOAT.match(node.value):
         return float(node.value)  # YAML 1.2 reads 1e-3 as a number; PyYAML (YAML 1.1) as a string
-    return scalars.construct_object(node, deep=True)
+    try:
+        return scalars.construct_object(node, deep=True)
+    except ValueError as exc:  # e.g. a 5000-digit integer (Python's int conversion limit)
+        raise ProblemError(f"{source}:{node.start_mark.line + 1}: {dotted(path) or '<top>'}: "
+                           f"unreadable value ({str(exc).split(';')[0][:100]})") from None
 
 
 _YAML12_FLOAT = re.compile(r"^[-+]?(\d+\.?\d*|\.\d+)[eE][-+]?\d+$")
