@@ -49,6 +49,8 @@ class Context:
         Quiet flag etc.
     executor
         Where maps and Monte Carlo studies evaluate (None: as the problem says).
+    fe
+        For an ``fe`` model: the full sparse model, its modes and reduction (the host is the reduced model).
     """
 
     problem: Problem
@@ -58,12 +60,13 @@ class Context:
     results: Mapping[str, Any] = field(default_factory=dict)
     options: RunOptions = RunOptions()
     executor: Any = None
+    fe: Any = None  # the full FE model behind a reduced host (tmd_design.fe.host.FEHost), if any
 
     @classmethod
     def initial(cls, problem: Problem, source: str, host: SymbolicModel, options: RunOptions = RunOptions(),
-                executor: Any = None) -> Context:
+                executor: Any = None, fe: Any = None) -> Context:
         catalogue = DesignCatalogue(declared_designs(problem))
-        ctx = cls(problem, source, host, catalogue, {}, options, executor)
+        ctx = cls(problem, source, host, catalogue, {}, options, executor, fe)
         return ctx.with_host(host)
 
     @property

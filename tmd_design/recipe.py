@@ -47,6 +47,8 @@ class ModelRecipe:
     matrices: tuple[Matrix, Matrix, Matrix, Matrix] | None = None
     dof_names: tuple[str, ...] | None = None
     tmds: tuple[TMD, ...] = ()
+    D_f: Matrix | None = None  # friction damping per unit mu (matrix family, FE hosts)
+    reference_masses: tuple[tuple[str, float], ...] = ()
 
     def build(self) -> ParameterSpace:
         """The symbolic model with its TMDs and ratio references."""
@@ -57,7 +59,10 @@ class ModelRecipe:
             if self.matrices is None:
                 raise ValueError("a matrix-family recipe needs its matrices")
             M, D, K_s, K_f = (np.array(X, dtype=float) for X in self.matrices)
-            host = matrix_model(M, D, K_s, K_f, nominal.get("mu", 0.0), self.dof_names)
+            D_f = None if self.D_f is None else np.array(self.D_f, dtype=float)
+            host = matrix_model(M, D, K_s, K_f, nominal.get("mu", 0.0), self.dof_names, D_f=D_f)
+            if self.reference_masses:
+                host = host.with_reference_masses(dict(self.reference_masses))
         else:
             raise ValueError(f"unknown model family {self.family!r}; known: friction_2dof, matrix")
         if any(host.nominal[k] != v for k, v in nominal.items()):
@@ -91,9 +96,12 @@ def recipe_from_space(space: ParameterSpace) -> ModelRecipe:
         # follow from K = stiffness_scale K_s + mu K_f at (1, 0) and (0, 1).
         zero_tmds = {n: 0.0 for n in tmd_params}
         M, D, K_s = model.evaluate({**zero_tmds, "mu": 0.0, "stiffness_scale": 1.0})
-        _, _, K_f = model.evaluate({**zero_tmds, "mu": 1.0, "stiffness_scale": 0.0})
+        _, D1, K_f = model.evaluate({**zero_tmds, "mu": 1.0, "stiffness_scale": 0.0})
         mats = tuple(_as_tuple(X[:n_host, :n_host]) for X in (M, D, K_s, K_f))
-        return ModelRecipe("matrix", host_nominal, "", matrices=mats, dof_names=model.dof_names[:n_host], tmds=tmds)
+        D_f = D1 - D
+        D_f = _as_tuple(D_f[:n_host, :n_host]) if np.any(D_f) else None
+        return ModelRecipe("matrix", host_nominal, "", matrices=mats, dof_names=model.dof_names[:n_host], tmds=tmds,
+                           D_f=D_f, reference_masses=model.reference_masses)
     raise ValueError(f"cannot make a recipe for model family {model.family!r} (known: friction_2dof, matrix)")
 
 

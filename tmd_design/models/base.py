@@ -72,6 +72,17 @@ class SymbolicModel:
     K: ca.SX = field(repr=False)
     description: str = ""
     tmd_names: tuple[str, ...] = ()
+    # (dof, kg) pairs overriding the diagonal mass as the reference of a TMD's mass ratio (an FE
+    # host: the target mode's effective mass at that DOF); empty for the other families.
+    reference_masses: tuple[tuple[str, float], ...] = ()
+
+    def with_reference_masses(self, masses: Mapping[str, float], description: str | None = None) -> SymbolicModel:
+        """The same model with mass-ratio reference masses at some DOFs."""
+        import dataclasses
+
+        return dataclasses.replace(self, nominal=dict(self.nominal),
+                                   reference_masses=tuple((k, float(v)) for k, v in masses.items()),
+                                   description=self.description if description is None else description)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "nominal", MappingProxyType(dict(self.nominal)))

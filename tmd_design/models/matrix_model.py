@@ -22,8 +22,12 @@ def matrix_model(
     K_f: np.ndarray,
     mu: float = 0.0,
     dof_names: Sequence[str] | None = None,
+    D_f: np.ndarray | None = None,
 ) -> SymbolicModel:
-    """Build a model from numeric matrices; ``mu`` and ``stiffness_scale`` stay symbolic."""
+    """Build a model from numeric matrices; ``mu`` and ``stiffness_scale`` stay symbolic.
+
+    ``D_f``: friction damping per unit friction coefficient (D = D + mu D_f), if any.
+    """
     mats = [np.asarray(X, dtype=float) for X in (M, D, K_s, K_f)]
     n = mats[0].shape[0]
     for label, X in zip(("M", "D", "K_s", "K_f"), mats):
@@ -34,6 +38,8 @@ def matrix_model(
     names = ("mu", "stiffness_scale")
     p = ca.SX.sym("p", 2)
     Mx, Dx, Ks, Kf = (ca.SX(ca.DM(X)) for X in mats)
+    if D_f is not None:
+        Dx = Dx + p[0] * ca.SX(ca.DM(np.asarray(D_f, dtype=float)))
     dofs = tuple(dof_names) if dof_names else tuple(f"q{i + 1}" for i in range(n))
     if len(dofs) != n:
         raise ValueError(f"{len(dofs)} dof_names for {n} degrees of freedom")

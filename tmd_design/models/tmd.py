@@ -69,10 +69,15 @@ def with_tmds(host: SymbolicModel, tmds: Sequence[TMD]) -> SymbolicModel:
         K=K,
         description=host.description + f", with {len(tmds)} TMD(s) on " + ", ".join(t.dof for t in tmds),
         tmd_names=tuple(names),
+        reference_masses=host.reference_masses,
     )
 
 
 def host_mass(host: SymbolicModel, dof: str) -> float:
-    """Nominal host mass at ``dof`` (diagonal entry of M), the reference for mass ratios."""
+    """The reference of a mass ratio at ``dof``: the host's stated reference mass there (an FE
+    host: the target mode's effective mass), else the nominal diagonal entry of M."""
+    stated = dict(host.reference_masses)
+    if dof in stated:
+        return stated[dof]
     M, _, _ = host.evaluate()
     return float(M[host.dof_names.index(dof), host.dof_names.index(dof)])

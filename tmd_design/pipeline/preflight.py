@@ -30,6 +30,12 @@ def input_files(problem: Problem) -> list[tuple[tuple, str, str]]:
         value = getattr(model, k, None)
         if isinstance(value, str):
             out.append((("model", k), value, "a matrix file"))
+    if model.family == "fe":
+        for k, v in model.files.model_dump(exclude_none=True).items():
+            out.append((("model", "files", k), v, "a matrix file"))
+        for k in ("dof_names", "coordinates"):
+            if getattr(model, k) is not None:
+                out.append((("model", k), getattr(model, k), "a text file"))
     for i, s in enumerate(problem.identify):
         out.append((("identify", i, "signal"), s.signal, "a signal file"))
     target = problem.calibration.target if problem.calibration is not None else None
@@ -70,6 +76,11 @@ def preflight(problem: Problem, located: Located, options: RunOptions = RunOptio
               executor=None) -> tuple[SymbolicModel, Context]:
     """Paths, the built host and every name, checked; returns the host and the initial context."""
     check_paths(problem, located, options.allow_outside_paths)
+    if problem.model.family == "fe":
+        fe = _fe_host(problem, located)
+        ctx = Context.initial(problem, located.source, fe.host, options, executor, fe)
+        check_names(problem, ctx, located)
+        return fe.host, ctx
     try:
         host = build_host(problem.model, located.source_dir)
     except ProblemError as exc:  # "model.M: ..." gets the file and line of that key
@@ -79,3 +90,21 @@ def preflight(problem: Problem, located: Located, options: RunOptions = RunOptio
     ctx = Context.initial(problem, located.source, host, options, executor)
     check_names(problem, ctx, located)
     return host, ctx
+
+
+def attachment_dofs(problem: Problem) -> list[str]:
+    """Every physical DOF a TMD of the problem may sit on (each gets its static attachment mode)."""
+    dofs = [t.dof for t in problem.model.tmds]
+    if problem.design is not None:
+        dofs += [t.dof for t in problem.design.tmds]
+    return list(dict.fromkeys(dofs))
+
+
+def _fe_host(problem: Problem, located: Located):
+    from ..fe.host import build_fe_host
+    from ..fe.io import MatrixFileError
+
+    try:
+        return build_fe_host(problem.model, located.source_dir, attachment_dofs(problem))
+    except (MatrixFileError, KeyError) as exc:
+        raise ProblemError(f"{located.where(('model',))}: model: {exc.args[0] if exc.args else exc}") from None

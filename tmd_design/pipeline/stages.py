@@ -16,6 +16,7 @@ from ..certificates import stage as certificates
 from ..context import OK, Context, Outcome
 from ..design import branches
 from ..design import stage as design
+from ..fe import stage as fe
 from ..floquet import stage as floquet
 from ..identify import stage as identification
 from ..montecarlo import stage as monte_carlo
@@ -70,6 +71,7 @@ class Stage:
 
 
 STAGES: tuple[Stage, ...] = (
+    Stage("cea", "Complex eigenvalue analysis of the FE model", fe.applies, lambda p: p.model, fe.run_cea),
     Stage("identification", "Mode identified from the measured signal", identification.applies,
           lambda p: p.identify, identification.run),
     Stage("calibration", "Calibration to the measured mode", lambda p: p.calibration is not None,
@@ -77,6 +79,8 @@ STAGES: tuple[Stage, ...] = (
     Stage("studies", "Eigenvalue studies", studies.applies, lambda p: p.studies, studies.run),
     Stage("design", "Robust TMD design", lambda p: p.design is not None, lambda p: p.design, design.run,
           design.advance, design.outcome),
+    Stage("fe_verification", "The designs on the full FE model", fe.verification_applies, lambda p: p.design,
+          fe.run_verification, outcome=fe.verification_outcome),
     Stage("branches", "Calibration branches: the design on each", branches.applies, lambda p: p.design,
           branches.run),
     Stage("certificates", "Stability certificates", certificates.applies, lambda p: p.certificates, certificates.run,

@@ -14,14 +14,20 @@ def _matrix_md(label: str, X: np.ndarray) -> str:
     return f"- {label} = [" + ", ".join(rows) + "]"
 
 
+def _dof_list(names) -> str:
+    return ", ".join(names) if len(names) <= 20 else ", ".join(names[:8]) + f", ... ({len(names)} in all), " + ", ".join(names[-4:])
+
+
 def model_markdown(model) -> list[str]:
     return [
         "## Model", "",
-        f"{model.description}. DOFs: {', '.join(model.dof_names)}.", "",
+        f"{model.description}. DOFs: {_dof_list(model.dof_names)}.", "",
         "| parameter | nominal value |", "|---|---|",
         *[f"| {k} | {v:.10g} |" for k, v in model.parameters.items()], "",
-        "Nominal matrices (SI):", "",
-        _matrix_md("M [kg]", model.M), _matrix_md("D [N s/m]", model.D), _matrix_md("K [N/m]", model.K), "",
+        *(["Nominal matrices (SI):", "",
+           _matrix_md("M [kg]", model.M), _matrix_md("D [N s/m]", model.D), _matrix_md("K [N/m]", model.K), ""]
+          if len(model.dof_names) <= 8 else
+          [f"The nominal matrices ({len(model.dof_names)} x {len(model.dof_names)}) are too large to print here.", ""]),
         "Growth rate σ = Re λ [1/s]; spectral abscissa = max σ; the stability boundary is σ = 0. "
         "Growth rates below about 10 sqrt(eps) |λ| are numerically zero (defective eigenvalues at coalescence).",
         "",

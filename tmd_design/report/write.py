@@ -37,6 +37,21 @@ def write_report(result, out_root: Path) -> Path:
         (tmp / "report.md").write_text(text, encoding="utf-8")
         (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
+        if "cea" in data:
+            _csv(tmp / "cea_modes.csv", data["cea"]["modes"])
     if result.ok:
         shutil.rmtree(failed, ignore_errors=True)
     return target
+
+
+def _csv(path: Path, rows: list[dict]) -> None:
+    """A table of flat rows as CSV (lists joined with ';')."""
+    import csv
+
+    if not rows:
+        return
+    with path.open("w", newline="", encoding="utf-8") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ";".join(map(str, v)) if isinstance(v, list) else v for k, v in r.items()})

@@ -84,4 +84,56 @@ class MatrixModelSpec(Strict):
     tmds: list[TMDSpec] = []
 
 
-ModelSpec = Annotated[FrictionModelSpec | MatrixModelSpec, Field(discriminator="family")]
+class FEFiles(Strict):
+    """Matrix files of an FE model (paths relative to the problem file)."""
+
+    M: str
+    K_s: str
+    K_f: str
+    D: str | None = None
+    D_f: str | None = None  # friction damping per unit mu (mu-dependent damping), if any
+
+
+class FEDamping(Strict):
+    """Damping added to the file's D: Rayleigh alpha M + beta K_s, and structural (hysteretic) damping
+    as the equivalent viscous eta / omega_ref K_s at the reference frequency."""
+
+    rayleigh_alpha_per_s: NonNegative = 0.0
+    rayleigh_beta_s: NonNegative = 0.0
+    structural_loss_factor: NonNegative = 0.0
+
+
+class FEReduction(Strict):
+    """Real modes of (K_s, M) up to ``max_frequency_hz`` (at most ``max_modes``) span the reduced model."""
+
+    max_frequency_hz: Positive
+    max_modes: Annotated[int, Field(ge=2, le=2000)] = 200
+
+
+class FEPlacement(Strict):
+    """Candidate TMD DOFs: ranked by the target mode's participation, the best ``design_top`` also
+    by the designed worst case (a design per candidate on its own reduced model)."""
+
+    candidates: list[str] | Literal["auto"] = "auto"
+    top: Annotated[int, Field(ge=1, le=50)] = 8
+    design_top: Annotated[int, Field(ge=0, le=10)] = 3
+
+
+class FEModelSpec(Strict):
+    """A finite-element host from matrix files (Matrix Market, scipy .npz, Abaqus coordinate text,
+    Nastran OP4, .npy/.csv), analysed as a CEA run does and reduced on its real modes."""
+
+    family: Literal["fe"]
+    files: FEFiles
+    format: Literal["auto", "matrix_market", "npz", "abaqus", "op4", "npy", "csv"] = "auto"
+    dof_names: str | None = None
+    coordinates: str | None = None
+    mu: NonNegative = 0.0
+    reference_frequency_hz: Positive
+    damping: FEDamping = FEDamping()
+    reduction: FEReduction
+    placement: FEPlacement | None = None
+    tmds: list[TMDSpec] = []
+
+
+ModelSpec = Annotated[FrictionModelSpec | MatrixModelSpec | FEModelSpec, Field(discriminator="family")]

@@ -50,7 +50,7 @@ def physics_warnings(problem: Problem) -> list[tuple[tuple, str]]:
 def matrix_model_errors(problem: Problem) -> list[tuple[tuple, str]]:
     """Defaults that belong to the friction oscillator must be explicit on a matrix model: the 260 Hz
     reference frequency of the brake-moan study and TMDs on its DOF ``y``."""
-    if problem.model.family != "matrix":
+    if problem.model.family not in ("matrix", "fe"):
         return []
     out = []
     d = problem.design

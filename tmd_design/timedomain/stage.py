@@ -14,7 +14,10 @@ AUTOMATIC = ("no_tmd", "seed_tmd", "optimised")
 
 
 def applies(problem: Problem) -> bool:
-    return problem.time_domain is not None or problem.design is not None
+    # The automatic drift scenarios (with Floquet checks) are the seed study's small-model habit; an
+    # FE host's reduced model runs the time domain only when its problem asks for it.
+    automatic = problem.design is not None and problem.model.family != "fe"
+    return problem.time_domain is not None or automatic
 
 
 def own_designs(ctx: Context) -> list[Design]:

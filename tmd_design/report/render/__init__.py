@@ -17,6 +17,7 @@ from . import (
     certificates,
     claims,
     design,
+    fe,
     floquet,
     identification,
     map2d,
@@ -27,7 +28,7 @@ from . import (
     time_domain,
 )
 
-MODULES = (branches, calibration, certificates, claims, design, floquet, identification, map2d, monte_carlo,
+MODULES = (branches, calibration, certificates, claims, design, fe, floquet, identification, map2d, monte_carlo,
            nondimensional, studies, sweep, time_domain)
 RENDERERS: dict[str, ModuleType] = {kind: module for module in MODULES for kind in module.KINDS}
 

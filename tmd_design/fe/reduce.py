@@ -1,0 +1,163 @@
+"""The reduced host the designer works on: real modes plus a static attachment mode per TMD DOF.
+
+A TMD acts at one physical DOF j. Coupled through the mode shapes alone (x_j = phi_j^T eta), the
+attachment point is as stiff and as heavy as the retained modes make it, and truncation shows
+there first. The correction adds the static attachment mode psi = K_s^{-1} e_j (the residual
+flexibility at j) and changes coordinates so that x_j itself is a coordinate:
+
+    T = [Phi - psi_hat e_j^T Phi, psi_hat],   psi_hat = psi / psi_j,
+
+so row j of T is (0, ..., 0, 1) and a TMD attaches to the reduced model exactly as to any matrix
+host, at the DOF of the same name. :func:`attachment_error` measures what it buys: the eigenvalue
+of the TMD-equipped reduced model, with and without the correction, against the full sparse
+model with the same TMD.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+from ..models import SymbolicModel, matrix_model
+from .cea import RealModes, _full_eigenvalue
+from .model import FEModel
+
+
+@dataclass(frozen=True)
+class Reduction:
+    """Basis T (n x (m + a)) and the reduced matrices; generalised coordinates, then the attachment DOFs."""
+
+    basis: np.ndarray = field(repr=False)
+    M: np.ndarray = field(repr=False)
+    D: np.ndarray = field(repr=False)
+    K_s: np.ndarray = field(repr=False)
+    K_f: np.ndarray = field(repr=False)
+    D_f: np.ndarray | None = field(repr=False)
+    dof_names: tuple[str, ...]
+    n_modes: int
+    attachment_dofs: tuple[str, ...]
+
+
+def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = (), correction: bool = True) -> Reduction:
+    """Project ``model`` on the modes (+ static attachment modes when ``correction``), in coordinates
+    where every attachment DOF is itself a coordinate (the last ``len(attachment_dofs)``).
+
+    The static modes enter through their part M-orthogonal to the retained modes (dropped when the
+    modes already span them, e.g. when every mode is kept), so the basis stays well conditioned;
+    then x_j = row_j(B) z is made a coordinate by splitting span(B) into the null space of those
+    rows and the combination with unit value at each attachment DOF.
+    """
+    import scipy.linalg as la
+
+    Phi = modes.shapes
+    idx = [model.index(d) for d in attachment_dofs]
+    B = Phi
+    if correction and idx:
+        E = sp.csc_matrix((np.ones(len(idx)), (idx, range(len(idx)))), shape=(model.n_dof, len(idx)))
+        shift = 1e-9 * abs(model.K_s.diagonal()).max()  # tiny shift: a free-free model stays solvable
+        Psi = sla.splu((model.K_s + shift * model.M).tocsc()).solve(E.toarray())
+        R = Psi - Phi @ (Phi.T @ (model.M @ Psi))
+        G = R.T @ (model.M @ R)
+        w, U = la.eigh(0.5 * (G + G.T))
+        ref = float(np.real(np.sum(Psi * (model.M @ Psi))))
+        keep = w > 1e-12 * max(ref, 1e-300)
+        if np.any(keep):
+            B = np.hstack([Phi, R @ (U[:, keep] / np.sqrt(w[keep]))])
+    if idx:
+        rows = B[idx, :]
+        C = rows.T @ np.linalg.inv(rows @ rows.T)
+        T = np.hstack([B @ la.null_space(rows), B @ C])
+    else:
+        T = B
+    n_gen = T.shape[1] - len(idx)
+    names = tuple(f"mode{i + 1}" for i in range(n_gen)) + tuple(attachment_dofs)
+
+    def proj(A):
+        return None if A is None else T.T @ (A @ T)
+    return Reduction(T, proj(model.M), proj(model.D), proj(model.K_s), proj(model.K_f), proj(model.D_f), names,
+                     Phi.shape[1], tuple(attachment_dofs) if correction else ())
+
+
+def reduced_host(model: FEModel, red: Reduction, reference_masses: dict[str, float]) -> SymbolicModel:
+    """The reduced model as a matrix host (``mu`` and ``stiffness_scale`` symbolic)."""
+    host = matrix_model(_sym(red.M), red.D, _sym(red.K_s), red.K_f, model.mu, red.dof_names, D_f=red.D_f)
+    return host.with_reference_masses(reference_masses,
+                                      f"FE model of {model.n_dof} DOFs reduced to {red.n_modes} real modes"
+                                      + (f" + static attachment modes at {', '.join(red.attachment_dofs)}"
+                                         if red.attachment_dofs else ""))
+
+
+def _sym(A: np.ndarray) -> np.ndarray:
+    return 0.5 * (A + A.T)  # projected symmetric matrices are symmetric up to rounding
+
+
+def modal_mass(model: FEModel, shape: np.ndarray, dof: str) -> float:
+    """Effective mass of a mode at ``dof``: x^H M x / |x_j|^2 [kg] (1 / phi_j^2 for a
+    mass-normalised real mode), the reference of a TMD's mass ratio on an FE host."""
+    j = model.index(dof)
+    return float(np.real(np.vdot(shape, model.M @ shape)) / abs(shape[j]) ** 2)
+
+
+@dataclass(frozen=True)
+class AttachmentError:
+    """TMD-equipped eigenvalue nearest the target: reduced (with and without correction) and full."""
+
+    dof: str
+    full: complex | None
+    corrected: complex
+    uncorrected: complex
+    error_corrected: float | None
+    error_uncorrected: float | None
+
+
+def attachment_error(model: FEModel, modes: RealModes, dof: str, m_kg: float, k_N_per_m: float, d_N_s_per_m: float,
+                     target: complex) -> AttachmentError:
+    """Measure the attachment correction on one TMD (relative eigenvalue error against the full model)."""
+    j = model.index(dof)
+    lam = {}
+    for corr in (True, False):
+        red = reduce(model, modes, [dof], corr)
+        row = red.basis[j]  # coupling vector: x_j = row . eta
+        K = red.K_s * 1.0 + model.mu * red.K_f
+        D = red.D + (model.mu * red.D_f if red.D_f is not None else 0.0)
+        lam[corr] = _nearest(_with_tmd_dense(red.M, D, K, row, m_kg, k_N_per_m, d_N_s_per_m), target)
+    Mf, Df, Kf = _with_tmd_sparse(model, j, m_kg, k_N_per_m, d_N_s_per_m)
+    full, _, _ = _full_eigenvalue(Mf, Df, Kf, lam[True])
+    def err(v):
+        return None if full is None else float(abs(v - full) / abs(full))
+    return AttachmentError(dof, full, lam[True], lam[False], err(lam[True]), err(lam[False]))
+
+
+def _with_tmd_dense(M, D, K, row, m, k, d):
+    n = M.shape[0]
+    out = []
+    for A, c in ((M, None), (D, d), (K, k)):
+        B = np.zeros((n + 1, n + 1))
+        B[:n, :n] = A
+        if c is None:
+            B[n, n] = m
+        else:
+            v = np.append(row, -1.0)
+            B += c * np.outer(v, v)
+        out.append(B)
+    return out
+
+
+def _with_tmd_sparse(model: FEModel, j: int, m, k, d):
+    n = model.n_dof
+    v = sp.csc_matrix((np.array([1.0, -1.0]), ([j, n], [0, 0])), shape=(n + 1, 1))
+    pad = lambda A: sp.bmat([[A, None], [None, sp.csc_matrix((1, 1))]], format="csc")  # noqa: E731
+    M = pad(model.M) + sp.csc_matrix(([m], ([n], [n])), shape=(n + 1, n + 1))
+    return M, pad(model.damping()) + d * (v @ v.T), pad(model.stiffness()) + k * (v @ v.T)
+
+
+def _nearest(mats, target: complex) -> complex:
+    M, D, K = mats
+    n = M.shape[0]
+    A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    lam = np.linalg.eigvals(A)
+    return complex(lam[np.argmin(np.abs(lam - target))])
