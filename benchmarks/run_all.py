@@ -37,6 +37,8 @@ BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
     "end_to_end": ("bench_end_to_end.py", [], ["--quick"], 1800),
     "certificates": ("bench_certificates.py", ["--repeats", "5"], ["--repeats", "1", "--no-lmi"], 900),
     "monte_carlo": ("bench_monte_carlo.py", ["--repeats", "3"], ["--repeats", "1", "--samples", "20000"], 900),
+    "designer_scaling": ("bench_designer_scaling.py", [], ["--quick"], 6 * 3600),
+    "fuzz_inputs": ("fuzz_inputs.py", [], ["--per-problem", "20"], 900),
 }
 
 
@@ -283,6 +285,56 @@ def sec_monte_carlo(d: dict) -> tuple[str, list[str]]:
             + table(["executor", "time [s]", "evals/s", "speed-up", "start-up [s]", "identical", "cores used"], body)), []
 
 
+def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
+    cont = ["designer", "slsqp_centre", "slsqp_best_of_3", "pygranso", "differential_evolution"]
+    body, heads = [], []
+    for row in d["scaling"]:
+        c = row["contenders"]
+        best = min((v["worst_case_growth_rate"] for v in c.values() if v.get("status") == "ok"), default=None)
+        cells = [row["size"], row["n_tmd"]]
+        for k in cont:
+            v = c.get(k, {})
+            if v.get("status") != "ok":
+                cells.append(v.get("status", "-"))
+                continue
+            gap = v["worst_case_growth_rate"] - best if best is not None else None
+            cells.append(f"{v['median_time_s']:.3g} s, {v['worst_case_growth_rate']:+.4f}" + (f" (+{gap:.3g})" if gap and gap > 1e-3 else ""))
+        des = c.get("designer", {})
+        if des.get("status") == "ok":
+            last = des["runs"][-1]
+            cells.append(f"{last.get('formulation', '')}, {'verified' if last.get('verified') else 'NOT verified'}")
+        else:
+            cells.append("-")
+        body.append(cells)
+        if des.get("status") == "ok" and c.get("slsqp_centre", {}).get("status") == "ok":
+            heads.append(f"designer vs SLSQP (centre), {row['size']} DOFs, {row['n_tmd']} TMD(s): time ratio "
+                         f"{des['median_time_s'] / c['slsqp_centre']['median_time_s']:.2f}, worst case "
+                         f"{des['worst_case_growth_rate'] - c['slsqp_centre']['worst_case_growth_rate']:+.4f} 1/s")
+    txt = ("Chain hosts, stiffness_scale drift [0.9, 1.1] x 21 Chebyshev samples, tolerance corners, one subprocess "
+           "per run (time limit " + f"{d['setup']['timeout_s']:.0f} s), interleaved repeats, medians. Each cell: median "
+           "time, the worst case on the designer's dense LAPACK grid (and its excess over the best contender). The "
+           "designer's time includes its box screening, multi-start, exchange loop, dense verification and sensitivity "
+           "report; the contenders' only their optimisation.\n\n"
+           + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
+    cx = d.get("crossover") or []
+    if cx:
+        txt += ("\n\nCrossover of the designer's two NLP formulations (one TMD; `factor_max_dof` is the largest "
+                "host + TMD size that uses the quadratic-factor form):\n\n"
+                + table(["host DOFs", "DOFs with TMD", "factor [s]", "band [s]"],
+                        [[r["size"], r["dof_with_tmd"], f(r["factor"].get("median_time_s")), f(r["band"].get("median_time_s"))]
+                         for r in cx]))
+    return txt, heads
+
+
+def sec_fuzz_inputs(d: dict) -> tuple[str, list[str]]:
+    rows = [["inputs", d["inputs"]], ["exit codes", json.dumps(d["exit_codes"])], ["tracebacks", len(d["tracebacks"])],
+            ["unclean messages", len(d["unclean_messages"])], ["slowest [s]", f(d["slowest_s"])],
+            ["peak RSS [MB]", f(d["peak_rss_mb"], ".0f")], ["files touched outside", len(d["files_touched_outside"])]]
+    return ("Mutations of every shipped problem through `--validate` (value replaced by a hostile value, key "
+            "renamed, deleted or misspelt).\n\n" + table(["measure", "value"], rows),
+            [f"fuzz: {d['inputs']} malformed inputs, {len(d['tracebacks'])} tracebacks, peak RSS {d['peak_rss_mb']:.0f} MB"])
+
+
 SECTIONS = {
     "design_baselines": ("1. Robust design on the shipped brake-moan problem", sec_design_baselines),
     "design": ("1b. Designer vs DE and grids on both calibrated hosts (bench_design.py)", sec_design),
@@ -292,6 +344,8 @@ SECTIONS = {
     "end_to_end": ("5. End to end", sec_end_to_end),
     "certificates": ("6. Stability certificates", sec_certificates),
     "monte_carlo": ("7. Monte Carlo executors", sec_monte_carlo),
+    "designer_scaling": ("8. The designer against strong contenders on large hosts", sec_designer_scaling),
+    "fuzz_inputs": ("9. Malformed inputs", sec_fuzz_inputs),
 }
 
 

@@ -5,7 +5,7 @@ evaluate it (LAPACK eigenvalues, IPOPT solves, integrators), results are frozen 
 report writes them out.
 """
 
-__version__ = "0.1.0"
+from ._version import __version__  # noqa: F401  (one place for the version)
 
 
 def __getattr__(name: str):
@@ -14,4 +14,12 @@ def __getattr__(name: str):
         from . import api
 
         return getattr(api, name)
+    if name in ("state_space", "second_order"):
+        from . import export
+
+        return getattr(export, name)
+    if name == "load_result":
+        from .report.result_file import load_result
+
+        return load_result
     raise AttributeError(f"module 'tmd_design' has no attribute {name!r}")

@@ -7,6 +7,7 @@ Exit codes: 0 success; 1 a run failed (solver failure, infeasible design, target
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 import warnings
 from pathlib import Path
@@ -22,7 +23,12 @@ def _problem_parser() -> argparse.ArgumentParser:
         description="Mode-coupling stability analysis and robust TMD design. Runs each YAML problem and "
         "writes results/NAME/ (report.md, summary.json, figures). Also: 'tmd-design identify FILE'.",
     )
+    from ._version import __version__
+
+    p.add_argument("--version", action="version", version=f"tmd_design {__version__}")
     p.add_argument("problems", nargs="+", type=Path, help="YAML problem file(s)")
+    p.add_argument("--json", action="store_true", help="print each problem's summary.json on stdout (one JSON "
+                   "document per line) instead of the one-line result")
     p.add_argument("--out", type=Path, default=Path("results"), help="results root folder (default: results)")
     p.add_argument("--quiet", action="store_true", help="no progress output on stderr")
     p.add_argument("--validate", action="store_true",
@@ -64,11 +70,25 @@ def run_one(path: Path, args: argparse.Namespace) -> int:
               f"({type(exc).__name__}); reduce points, samples or ranges. Earlier reports are kept.", file=sys.stderr)
         return EXIT_FAILED
     folder = write_report(result, args.out)
-    if not args.quiet:
-        print(f"{path}: {result.status}; report in {folder}/report.md", file=sys.stderr)
     for msg in result.messages:
         print(f"{path}: {msg}", file=sys.stderr)
+    data = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
+    if getattr(args, "json", False):
+        print(json.dumps(data, separators=(",", ":")), flush=True)
+    else:
+        print(result_line(path, data, folder), flush=True)
     return EXIT_OK if result.ok else EXIT_FAILED
+
+
+def result_line(path: Path, data: dict, folder: Path) -> str:
+    """``PROBLEM: STATUS[, verdict, worst case]: FOLDER/report.md`` (one line on stdout per problem)."""
+    parts = [data["status"]]
+    v = data.get("verdict")
+    if v:
+        parts.append("robustly stable" if v["robustly_stable"] else "NOT robustly stable")
+        parts.append(f"worst case {v['worst_case_growth_rate_per_s']:+.4g} 1/s"
+                     + ("" if v["verified"] else " (NOT verified)"))
+    return f"{path}: {', '.join(parts)}: {folder}/report.md"
 
 
 def run_guarded(path: Path, args: argparse.Namespace) -> int:
@@ -92,7 +112,8 @@ def run_guarded(path: Path, args: argparse.Namespace) -> int:
 def _run_task(task: tuple[str, str, bool, bool, bool]) -> int:
     """One problem of a parallel batch (a module-level function, so workers can unpickle it)."""
     path, out, quiet, validate, outside = task
-    ns = argparse.Namespace(out=Path(out), quiet=quiet, validate=validate, executor=None, allow_outside_paths=outside)
+    ns = argparse.Namespace(out=Path(out), quiet=quiet, validate=validate, executor=None, allow_outside_paths=outside,
+                            json=False)
     return run_guarded(Path(path), ns)
 
 

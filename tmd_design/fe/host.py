@@ -30,10 +30,11 @@ class FEHost:
     files: dict = field(default_factory=dict)
     read_time_s: float = 0.0
     modes_time_s: float = 0.0
+    friction_vectors: int = 0
 
     def reduced_for(self, dofs: Sequence[str]) -> SymbolicModel:
         """A reduced host with static attachment modes at ``dofs`` (placement candidates)."""
-        red = reduce(self.model, self.modes, list(dofs), True)
+        red = reduce(self.model, self.modes, list(dofs), True, self.friction_vectors)
         return reduced_host(self.model, red, {d: modal_mass(self.model, self.target.shape, d) for d in dofs})
 
 
@@ -83,10 +84,11 @@ def build_fe_host(spec, base_dir: Path, attachment_dofs: Sequence[str]) -> FEHos
     host_modes = tuple(complex_modes(model, modes))
     target = _target(host_modes, spec.reference_frequency_hz)
     dofs = list(dict.fromkeys(attachment_dofs))
-    red = reduce(model, modes, dofs, True)
+    red = reduce(model, modes, dofs, True, r.friction_vectors)
     masses = {d: modal_mass(model, target.shape, d) for d in dofs}
     host = reduced_host(model, red, masses)
-    return FEHost(model, modes, host_modes, target, red, host, paths, t1 - t0, time.perf_counter() - t1)
+    return FEHost(model, modes, host_modes, target, red, host, paths, t1 - t0, time.perf_counter() - t1,
+                  r.friction_vectors)
 
 
 def _target(modes: Sequence[ComplexMode], f_ref_hz: float) -> ComplexMode:

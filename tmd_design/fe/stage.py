@@ -37,11 +37,16 @@ def run_cea(spec, ctx: Context) -> CEAResult:
     model, opts = fe.model, ctx.options
     t0 = time.perf_counter()
     unstable = [m for m in fe.host_modes if m.unstable]
+    red = np.linalg.eigvals(np.array(ctx.host.state_function(ctx.host.parameter_vector())))
     checks = []
     for m in progress(unstable, "CEA: unstable modes on the full model", opts):
         c = check_mode(model, m)
+        near = complex(red[np.argmin(np.abs(red - m.eigenvalue))])  # the reduced host the designer uses
         checks.append({"mode": c.index, "eigenvalue_projected": c.projected, "eigenvalue_full": c.full,
-                       "relative_difference": c.relative_difference, "relative_residual": c.relative_residual, "message": c.message})
+                       "relative_difference": c.relative_difference, "relative_residual": c.relative_residual,
+                       "eigenvalue_reduced_model": near,
+                       "relative_difference_reduced_model": None if c.full is None else abs(near - c.full) / abs(c.full),
+                       "message": c.message})
     t_checks = time.perf_counter() - t0
     target = fe.target
     pl = spec.placement
@@ -87,7 +92,7 @@ def _attachment(fe: FEHost, ctx: Context) -> tuple[dict, ...]:
     for dof in fe.reduction.attachment_dofs:
         m = REFERENCE_TMD[0] * modal_mass(fe.model, target.shape, dof)
         k, d = m * (REFERENCE_TMD[1] * w) ** 2, 2 * REFERENCE_TMD[2] * m * REFERENCE_TMD[1] * w
-        e = attachment_error(fe.model, fe.modes, dof, m, k, d, target.eigenvalue)
+        e = attachment_error(fe.model, fe.modes, dof, m, k, d, target.eigenvalue, fe.friction_vectors)
         out.append({"dof": dof, "tmd_m_kg": m, "tmd_k_N_per_m": k, "tmd_d_N_s_per_m": d,
                     "eigenvalue_full": e.full, "eigenvalue_corrected": e.corrected,
                     "eigenvalue_uncorrected": e.uncorrected, "relative_error_corrected": e.error_corrected,

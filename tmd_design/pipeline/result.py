@@ -51,6 +51,8 @@ class ProblemResult:
     status: str = "ok"
     messages: tuple[str, ...] = ()
     timings_s: dict = field(default_factory=dict)
+    host: ModelSummary | None = None  # the host without TMDs (after calibration)
+    designs: dict = field(default_factory=dict)  # design name -> tuple of TMD dicts (SI), every design of the run
 
     @property
     def ok(self) -> bool:

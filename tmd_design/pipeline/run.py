@@ -55,8 +55,10 @@ def run(problem: Problem, located: Located, options: RunOptions = RunOptions(), 
         out = stage.outcome(result)
         messages += out.messages
         failed = failed or out.failed
+    designs = {n: tuple({"name": t.name, "dof": t.dof, "m_kg": t.m_kg, "k_N_per_m": t.k_N_per_m,
+                         "d_N_s_per_m": t.d_N_s_per_m} for t in ctx.catalogue.get(n).tmds) for n in ctx.catalogue}
     return ProblemResult(ctx.name, problem, located.source, ModelSummary.of(ctx.space.model), tuple(sections),
-                         "failed" if failed else "ok", tuple(messages), timings)
+                         "failed" if failed else "ok", tuple(messages), timings, ModelSummary.of(ctx.host), designs)
 
 
 __all__ = ["ProblemError", "run"]

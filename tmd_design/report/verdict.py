@@ -65,9 +65,12 @@ def verdict_markdown(v: dict) -> str:
     at = ", ".join(f"{k} = {val:.4g}" for k, val in v["worst_case_at"].items())
     lines = ["## Verdict", ""]
     lines.append(
-        f"The `{v['objective']}` design is {word} over the drift range: verified worst-case growth rate "
-        f"{v['worst_case_growth_rate_per_s']:.4g} 1/s (at {at}; drift and TMD tolerance scenarios, dense LAPACK check"
-        f"{', verified' if v['verified'] else ', NOT verified'}; IPOPT `{v['solver_status']}`)."
+        f"The `{v['objective']}` design is {word} over the drift range: "
+        + (f"worst-case growth rate {v['worst_case_growth_rate_per_s']:.4g} 1/s, verified (the dense LAPACK check "
+           f"over drift and TMD tolerance scenarios confirms it; worst at {at}; IPOPT `{v['solver_status']}`)."
+           if v["verified"] else
+           f"the optimiser's worst-case growth rate {v['worst_case_growth_rate_per_s']:.4g} 1/s is NOT verified "
+           f"(IPOPT `{v['solver_status']}` or the dense LAPACK check disagrees; worst at {at}).")
     )
     if v["certified_decay_rate_per_s"] is not None:
         a, b = v["certified_interval_factor"]

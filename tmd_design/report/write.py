@@ -7,10 +7,12 @@ import json
 import shutil
 from pathlib import Path
 
+from ..export import write_exports
 from .figures import Figures
 from .html import to_html
 from .markdown import document
 from .output import atomic_directory, inside
+from .result_file import save_result
 from .summary import summary
 
 FIG_DIR = "figures"
@@ -39,6 +41,9 @@ def write_report(result, out_root: Path) -> Path:
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
         if "cea" in data:
             _csv(tmp / "cea_modes.csv", data["cea"]["modes"])
+        if result.designs:
+            write_exports(result, tmp)
+        save_result(result, tmp)
     if result.ok:
         shutil.rmtree(failed, ignore_errors=True)
     return target

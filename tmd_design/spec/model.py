@@ -108,6 +108,8 @@ class FEReduction(Strict):
 
     max_frequency_hz: Positive
     max_modes: Annotated[int, Field(ge=2, le=2000)] = 200
+    # static responses to the modes' friction forces added to the basis (0: modes only)
+    friction_vectors: Annotated[int, Field(ge=0, le=100)] = 5
 
 
 class FEPlacement(Strict):

@@ -31,8 +31,8 @@ def cea_summary(r) -> dict:
         "reduced_dofs": len(r.reduced_dofs),
         "modes": [dict(m) for m in r.modes],
         "unstable_modes": [m["mode"] for m in r.unstable],
-        "checks": [{**c, "eigenvalue_projected": _c(c["eigenvalue_projected"]), "eigenvalue_full": _c(c["eigenvalue_full"])}
-                   for c in r.checks],
+        "checks": [{**c, "eigenvalue_projected": _c(c["eigenvalue_projected"]), "eigenvalue_full": _c(c["eigenvalue_full"]),
+                    "eigenvalue_reduced_model": _c(c.get("eigenvalue_reduced_model"))} for c in r.checks],
         "target": r.target,
         "participation": [dict(p) for p in r.participation],
         "attachment_correction": [{k: (_c(v) if isinstance(v, complex) else v) for k, v in a.items()} for a in r.attachment],
@@ -120,11 +120,13 @@ def cea_markdown(r, figures) -> str:
           f"{m['damping_ratio_abaqus']:.3e} | {', '.join(m['dominant_dofs'])} |" for m in r.unstable], "",
         "**Projection checked on the full model** (every unstable mode): relative residual of "
         "(λ² M + λ D + K) x with the projected shape, and the full sparse eigenvalue nearest it "
-        "(shift-invert `eigs`):", "",
-        "| mode | projected λ [1/s] | full-model λ [1/s] | relative difference | relative residual |",
-        "|---|---|---|---|---|",
+        "(shift-invert `eigs`); and the same eigenvalue of the reduced model the designer works on (modes, "
+        "friction vectors K_s^-1 K_f Phi and attachment modes):", "",
+        "| mode | projected λ [1/s] | full-model λ [1/s] | relative difference | relative residual | reduced model λ | its relative difference |",
+        "|---|---|---|---|---|---|---|",
         *[f"| {c['mode']} | {_z(c['eigenvalue_projected'])} | {_z(c['eigenvalue_full'])} | "
-          f"{_g(c['relative_difference'])} | {c['relative_residual']:.3g} |" for c in r.checks], "",
+          f"{_g(c['relative_difference'])} | {c['relative_residual']:.3g} | {_z(c.get('eigenvalue_reduced_model'))} | "
+          f"{_g(c.get('relative_difference_reduced_model'))} |" for c in r.checks], "",
         f"The complete mode table ({len(r.modes)} modes) is in `summary.json` (`cea.modes`) and `cea_modes.csv`.", "",
     ]
     for s in r.shapes:
