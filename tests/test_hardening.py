@@ -449,3 +449,11 @@ def test_any_mutation_of_the_main_problem_is_valid_or_one_clean_exit_2(tmp_path,
     if code == 2:
         first = err.strip().splitlines()[0]
         assert first.startswith(str(f)) or first.startswith("studies") or ": " in first
+
+
+def test_an_unknown_tmd_dof_is_found_by_validate_with_file_and_line(tmp_path, capsys):
+    f = tmp_path / "p.yaml"
+    f.write_text("model: {family: matrix, M: [[1, 0], [0, 1]], D: [[0, 0], [0, 0]], K_s: [[2, -1], [-1, 2]], "
+                 "K_f: [[0, 1], [-1, 0]]}\ndesign: {reference_frequency_hz: 1.0, tmds: [{name: a, dof: q3}]}\n")
+    code, err = run_cli([f, "--validate"], capsys)
+    assert code == 2 and "p.yaml:2: design.tmds[0].dof: unknown DOF 'q3'" in one_clean_line(err)

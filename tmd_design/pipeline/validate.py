@@ -49,6 +49,16 @@ def check_names(problem: Problem, ctx: Context, located: Located) -> None:
     """Raise :class:`ProblemError` listing every unknown parameter name of the studies and every
     unphysical ``set:`` override (a negative mass, a zero stiffness)."""
     errors = []
+    dofs = ctx.host.dof_names
+    for i, t in enumerate(problem.design.tmds if problem.design is not None else ()):
+        if t.dof not in dofs:
+            import difflib
+
+            close = difflib.get_close_matches(t.dof, dofs, n=1, cutoff=0.6)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            shown = ", ".join(dofs) if len(dofs) <= 12 else ", ".join(dofs[:12]) + ", ..."
+            path = ("design", "tmds", i, "dof")
+            errors.append(f"{located.where(path)}: {dotted(path)}: unknown DOF '{t.dof}'{hint} (host DOFs: {shown})")
     for i, s in enumerate(problem.studies):
         for path, name, value in _override_values(i, s):
             why = physical_error(name, float(value))

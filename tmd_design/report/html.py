@@ -28,13 +28,20 @@ h1 { border-bottom: 2px solid #333; } h2 { border-bottom: 1px solid #aaa; margin
 ALLOWED_TAGS = {"a", "p", "h1", "h2", "h3", "h4", "h5", "h6", "table", "thead", "tbody", "tr", "th", "td",
                 "ul", "ol", "li", "code", "pre", "em", "strong", "img", "br", "hr", "blockquote", "sub", "sup"}
 ALLOWED_ATTRIBUTES = {"img": {"src", "alt", "title"}, "a": {"href", "title"}, "th": {"align", "style"},
-                      "td": {"align", "style"}, "h2": {"id"}, "h3": {"id"}}
+                      "td": {"align", "style"}, "h1": {"id"}, "h2": {"id"}, "h3": {"id"}, "h4": {"id"}}
+
+
+def _slug(value: str, separator: str) -> str:
+    from .markdown import slug
+
+    return slug(value)
 
 
 def to_html(md_text: str, base_dir: Path, title: str, figures: str = "figures") -> str:
     """Render Markdown to sanitised HTML; PNG figures of the report's own ``figures`` folder are
     embedded (base64) so one file travels alone, and every other image source is dropped."""
-    body = markdown.markdown(md_text, extensions=["tables", "fenced_code"])
+    body = markdown.markdown(md_text, extensions=["tables", "fenced_code", "toc"],
+                             extension_configs={"toc": {"slugify": _slug}})
     body = nh3.clean(body, tags=ALLOWED_TAGS, attributes=ALLOWED_ATTRIBUTES, url_schemes={"http", "https"},
                      link_rel=None)
     fig_root = (Path(base_dir) / figures).resolve()

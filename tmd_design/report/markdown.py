@@ -34,6 +34,14 @@ def model_markdown(model) -> list[str]:
     ]
 
 
+def slug(heading: str) -> str:
+    """The anchor GitHub and Python-Markdown's toc extension both give a heading."""
+    import re
+
+    text = re.sub(r"[^\w\- ]", "", heading.strip().lower())
+    return re.sub(r"[ ]+", "-", text)
+
+
 def _section(heading: str, body: str) -> str:
     return f"## {heading}\n\n{body.strip()}\n"
 
@@ -42,7 +50,9 @@ def document(result, summary_data: dict, figures: Figures) -> str:
     """The whole report; figures are drawn through ``figures``."""
     v = summary_data.get("verdict")
     status = f"Status: **{result.status}**" + ("" if not result.messages else " — " + "; ".join(result.messages))
-    parts = [f"# tmd_design report: {result.name}", "", result.problem.description.strip(), "", status, "",
+    heads = (["Verdict"] if v else []) + ["Model"] + [s.heading for s in result.sections] + ["Appendix: provenance"]
+    toc = ["**Contents**: " + " · ".join(f"[{h}](#{slug(h)})" for h in heads), ""]
+    parts = [f"# tmd_design report: {result.name}", "", result.problem.description.strip(), "", status, "", *toc,
              verdict_markdown(v) if v else "", *model_markdown(result.model)]
     for s in result.sections:
         parts += [_section(s.heading, render.markdown(s.result, figures)), ""]
