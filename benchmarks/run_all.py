@@ -19,6 +19,7 @@ import argparse
 import datetime as dt
 import json
 import pathlib
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -39,6 +40,7 @@ BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
     "monte_carlo": ("bench_monte_carlo.py", ["--repeats", "3"], ["--repeats", "1", "--samples", "20000"], 900),
     "designer_scaling": ("bench_designer_scaling.py", [], ["--quick"], 6 * 3600),
     "fuzz_inputs": ("fuzz_inputs.py", [], ["--per-problem", "20"], 900),
+    "fe": ("bench_fe.py", ["--repeats", "2"], ["--repeats", "1"], 3600),
 }
 
 
@@ -335,6 +337,31 @@ def sec_fuzz_inputs(d: dict) -> tuple[str, list[str]]:
             [f"fuzz: {d['inputs']} malformed inputs, {len(d['tracebacks'])} tracebacks, peak RSS {d['peak_rss_mb']:.0f} MB"])
 
 
+def sec_fe(d: dict) -> tuple[str, list[str]]:
+    ok = [r for r in d["runs"] if r.get("status") != "failed"]
+    if not ok:
+        return "No successful run.", []
+    r = ok[-1]
+    c = r["checks"][0] if r["checks"] else {}
+    a = r["attachment"][0] if r["attachment"] else {}
+    fv = r["fe_verification"][0] if r["fe_verification"] else {}
+    rows = [["DOFs / real modes / reduced coordinates", f"{r['n_dof']} / {r['real_modes']} / {r['reduced_dofs']}"],
+            ["build: read, check, real modes, host CEA [s]", f(d["median_timings_s"].get("build_model"))],
+            ["CEA stage: full-model checks, attachment, shapes [s]", f(d["median_timings_s"].get("cea"))],
+            ["robust design on the reduced model [s]", f(d["median_timings_s"].get("design"))],
+            ["every design on the full model [s]", f(d["median_timings_s"].get("fe_verification"))],
+            ["whole run [s] (median)", f(statistics.median(x["wall_s"] for x in ok))],
+            ["peak RSS [MB]", f(max(x["peak_rss_mb"] for x in ok), ".0f")],
+            ["unstable eigenvalue: projection vs full (relative)", f(c.get("relative_difference"))],
+            ["unstable eigenvalue: designer's reduced model vs full", f(c.get("relative_difference_reduced_model"))],
+            ["attachment correction: error with / without", f"{f(a.get('relative_error_corrected'))} / {f(a.get('relative_error_uncorrected'))}"],
+            ["design spectral abscissa reduced / full [1/s]", f"{f(fv.get('spectral_abscissa_reduced_per_s'), '.6g')} / {f(fv.get('spectral_abscissa_full_per_s'), '.6g')}"],
+            ["design worst case [1/s], verified", f"{f(r['design_worst_per_s'], '.4g')}, {r['verified']}"]]
+    return (f"`problems/fe_disc_brake.yaml` with placement designs off, {len(ok)} run(s), each in a fresh process.\n\n"
+            + table(["measure", "value"], rows), [f"FE 16,450 DOFs: whole run {statistics.median(x['wall_s'] for x in ok):.0f} s, "
+                                                  f"peak RSS {max(x['peak_rss_mb'] for x in ok):.0f} MB"])
+
+
 SECTIONS = {
     "design_baselines": ("1. Robust design on the shipped brake-moan problem", sec_design_baselines),
     "design": ("1b. Designer vs DE and grids on both calibrated hosts (bench_design.py)", sec_design),
@@ -346,6 +373,7 @@ SECTIONS = {
     "monte_carlo": ("7. Monte Carlo executors", sec_monte_carlo),
     "designer_scaling": ("8. The designer against strong contenders on large hosts", sec_designer_scaling),
     "fuzz_inputs": ("9. Malformed inputs", sec_fuzz_inputs),
+    "fe": ("10. Finite-element model (CEA, design, full-model verification)", sec_fe),
 }
 
 

@@ -1,0 +1,70 @@
+"""The FE path on the shipped 16,450-DOF disc-and-pad model (issue 18's targets).
+
+Run: ``python benchmarks/bench_fe.py [--repeats 1]``; writes ``benchmarks/results_fe.json``. Each
+repeat runs ``problems/fe_disc_brake.yaml`` through the pipeline in a fresh subprocess with
+placement designs off (``design_top: 0``, so the design's own time is seen), and reports the time
+of every stage, peak RSS of that process, and the accuracy numbers the run itself measured: the
+projected and the designer's reduced-model eigenvalue against the full sparse eigensolve, the
+attachment correction, and the design's spectral abscissa on the reduced and the full model.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+from _common import HERE, ROOT, machine, versions, write_json
+
+CHILD = r"""
+import json, resource, sys, time, yaml
+from pathlib import Path
+import tmd_design as td
+src = Path(sys.argv[1])
+data = yaml.safe_load(src.read_text())
+data["model"]["placement"]["design_top"] = 0
+pf = td.from_dict(data, name="fe_disc_brake", base_dir=src.parent)
+t0 = time.perf_counter()
+r = pf.run()
+wall = time.perf_counter() - t0
+s = td.summary(r)
+print(json.dumps({"wall_s": wall, "timings_s": s["timings_s"], "cea_timings_s": s["cea"]["timings_s"],
+                  "n_dof": s["cea"]["n_dof"], "real_modes": s["cea"]["real_modes"]["count"],
+                  "reduced_dofs": s["cea"]["reduced_dofs"], "checks": s["cea"]["checks"],
+                  "attachment": s["cea"]["attachment_correction"], "design_worst_per_s": s["design"]["worst_case_growth_rate_per_s"],
+                  "verified": s["design"]["verified"], "status": s["status"],
+                  "fe_verification": [{k: d[k] for k in ("design", "scenario", "spectral_abscissa_reduced_per_s",
+                                                           "spectral_abscissa_full_per_s")} for d in s["fe_verification"]["designs"]],
+                  "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}))
+"""
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=1)
+    ap.add_argument("--out", default=str(HERE / "results_fe.json"))
+    a = ap.parse_args()
+    runs = []
+    for _ in range(a.repeats):
+        with tempfile.TemporaryDirectory() as tmp:
+            script = Path(tmp) / "child.py"
+            script.write_text(CHILD)
+            p = subprocess.run([sys.executable, str(script), str(ROOT / "problems" / "fe_disc_brake.yaml")],
+                               capture_output=True, text=True, timeout=3600)
+        if p.returncode != 0:
+            runs.append({"status": "failed", "message": p.stderr[-1500:]})
+            continue
+        runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
+        print(json.dumps({k: runs[-1][k] for k in ("wall_s", "timings_s", "peak_rss_mb")}), flush=True)
+    ok = [r for r in runs if r.get("status") != "failed"]
+    med = {k: statistics.median(r["timings_s"][k] for r in ok) for k in (ok[0]["timings_s"] if ok else {})}
+    write_json(Path(a.out), {"machine": machine(), "versions": versions(), "repeats": a.repeats, "runs": runs,
+                             "median_timings_s": med})
+
+
+if __name__ == "__main__":
+    main()
