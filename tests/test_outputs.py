@@ -97,3 +97,19 @@ def test_importing_the_api_leaves_the_matplotlib_backend_alone():
             "import tmd_design.report.figures; print(matplotlib.get_backend())")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.strip()
     assert out == "svg"
+
+
+def test_sweep_data_sit_next_to_the_figures_and_load_as_a_table(seed_run):
+    import csv
+
+    r = td.load_result(seed_run)
+    sweep = r.studies[0]
+    rows = list(csv.DictReader((seed_run / "data" / f"sweep_{sweep.name}.csv").open()))
+    assert len(rows) == len(sweep.rows()) == len(sweep.grid) * sweep.main.eigenvalues.shape[1] * len(sweep.curves)
+    assert float(rows[0]["spectral_abscissa_per_s"]) == pytest.approx(float(sweep.main.spectral_abscissa[0]), abs=1e-15)
+    try:
+        df = sweep.to_dataframe()
+    except ImportError as exc:  # pandas is optional: the message says how to get it
+        assert "pip install pandas" in str(exc)
+    else:
+        assert len(df) == len(rows)

@@ -47,6 +47,18 @@ class CEAResult:
     def unstable(self) -> tuple[dict, ...]:
         return tuple(m for m in self.modes if m["unstable"])
 
+    def to_dataframe(self, unstable_only: bool = False):
+        """The mode table as a pandas DataFrame (pandas optional)."""
+        from ..tabular import to_dataframe
+
+        return to_dataframe(self.unstable if unstable_only else self.modes)
+
+    def plot(self, ax=None):
+        """Growth rate against frequency of every mode (the CEA plot) on ``ax`` or a new figure."""
+        from ..report.render.fe import draw_cea
+
+        return draw_cea(self, ax)
+
 
 @dataclass(frozen=True)
 class FEDesignCheck:

@@ -8,6 +8,7 @@ import shutil
 from pathlib import Path
 
 from ..export import write_exports
+from ..tabular import write_csv
 from .figures import Figures
 from .html import to_html
 from .markdown import document
@@ -40,7 +41,10 @@ def write_report(result, out_root: Path) -> Path:
         (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
         if "cea" in data:
-            _csv(tmp / "cea_modes.csv", data["cea"]["modes"])
+            write_csv(tmp / "cea_modes.csv", data["cea"]["modes"])
+        for study in result.studies:
+            if getattr(study, "kind", "") == "sweep":  # the root loci behind the sweep figures
+                write_csv(tmp / "data" / f"sweep_{study.name}.csv", study.rows())
         if result.designs:
             write_exports(result, tmp)
         save_result(result, tmp)
@@ -48,15 +52,3 @@ def write_report(result, out_root: Path) -> Path:
         shutil.rmtree(failed, ignore_errors=True)
     return target
 
-
-def _csv(path: Path, rows: list[dict]) -> None:
-    """A table of flat rows as CSV (lists joined with ';')."""
-    import csv
-
-    if not rows:
-        return
-    with path.open("w", newline="", encoding="utf-8") as fh:
-        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ";".join(map(str, v)) if isinstance(v, list) else v for k, v in r.items()})

@@ -67,6 +67,24 @@ class SweepResult:
     def curves(self) -> tuple[Curve, ...]:
         return (self.main,) + self.overlays
 
+    def rows(self) -> list[dict]:
+        """One row per grid point, curve and mode: the root locus as a table (SI; frequencies in Hz)."""
+        out = []
+        for c in self.curves:
+            for i, r in enumerate(self.grid):
+                for k, lam in enumerate(c.eigenvalues[i]):
+                    out.append({"curve": c.label or "main", self.parameter: float(r), "mode": k + 1,
+                                "growth_rate_per_s": float(lam.real), "omega_rad_per_s": float(lam.imag),
+                                "frequency_hz": float(abs(lam.imag) / (2 * np.pi)),
+                                "spectral_abscissa_per_s": float(c.spectral_abscissa[i])})
+        return out
+
+    def to_dataframe(self):
+        """:meth:`rows` as a pandas DataFrame (pandas optional)."""
+        from ..tabular import to_dataframe
+
+        return to_dataframe(self.rows())
+
     def plot(self, axes=None):
         """The root locus (imaginary and real parts) on two given axes or a new figure; returns the figure."""
         from ..report.render.sweep import draw_root_locus
