@@ -24,6 +24,8 @@ import tmd_design as td
 from tmd_design.cli import main
 from tmd_design.report.output import atomic_directory, safe_name
 
+from test_schema import _paths  # every key path of a document (the schema's own property test)
+
 ROOT = Path(__file__).resolve().parents[1]
 SEED = ROOT / "problems" / "seed_2dof_baseline.yaml"
 MAIN = ROOT / "problems" / "brake_moan_260hz.yaml"
@@ -402,16 +404,6 @@ def test_concurrent_writers_of_one_report_queue_instead_of_failing(tmp_path):
 
 
 MAIN_DATA = yaml.safe_load(MAIN.read_text())
-
-
-def _paths(obj, prefix=()):
-    yield prefix
-    if isinstance(obj, dict):
-        for k, v in obj.items():
-            yield from _paths(v, prefix + (k,))
-    elif isinstance(obj, list):
-        for i, v in enumerate(obj):
-            yield from _paths(v, prefix + (i,))
 
 
 MAIN_PATHS = [p for p in _paths(MAIN_DATA) if p]
