@@ -6,7 +6,6 @@ from __future__ import annotations
 import copy
 import json
 import os
-import resource
 import shutil
 import signal
 import subprocess
@@ -137,11 +136,18 @@ def test_only_ipopt_success_statuses_count_as_solver_ok():
 # 3. resources: rejected before allocation, in bounded memory
 
 
+_MEASURED = ("import resource, sys\nfrom tmd_design.cli import main\ncode = main(sys.argv[1:])\n"
+             "print('peak_rss_kb', resource.getrusage(resource.RUSAGE_SELF).ru_maxrss, file=sys.stderr)\n"
+             "sys.exit(code)\n")
+
+
 def _child_peak_rss_mb(args: list[str], timeout_s: float = 60.0) -> tuple[int, str, float]:
-    before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    p = subprocess.run([sys.executable, "-m", "tmd_design", *args], capture_output=True, text=True, timeout=timeout_s)
-    peak = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
-    return p.returncode, p.stderr, max(peak, before) / 1024.0
+    """Exit code, stderr and the peak RSS [MB] of a CLI run in its own process (measured by itself,
+    so the test process's own size and other children do not count)."""
+    p = subprocess.run([sys.executable, "-c", _MEASURED, *args], capture_output=True, text=True, timeout=timeout_s)
+    lines = p.stderr.strip().splitlines()
+    peak = next(float(ln.split()[1]) for ln in reversed(lines) if ln.startswith("peak_rss_kb"))
+    return p.returncode, "\n".join(ln for ln in lines if not ln.startswith("peak_rss_kb")), peak / 1024.0
 
 
 BOMB = "".join(f"{c}: &{c} [{', '.join(['*' + p] * 9) if p else ', '.join(['x'] * 9)}]\n"

@@ -74,7 +74,7 @@ def draw_cea(r, ax=None):
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("growth rate Re λ [1/s]")
     ax.set_title(f"CEA of the {r.n_dof}-DOF model ({r.real_mode_frequencies_hz.size} real modes)")
-    ax.legend(fontsize=8, loc="lower left")
+    ax.legend(fontsize=8, loc="best")
     return ax.figure
 
 
@@ -90,7 +90,7 @@ def draw_shape(s, ax=None):
             nodes[key] = (x, y, acc + a**2)
         arr = np.array(list(nodes.values()))
         sc = ax.scatter(arr[:, 0], arr[:, 1], c=np.sqrt(arr[:, 2]), s=3, cmap="viridis")
-        ax.figure.colorbar(sc, ax=ax, label="|x| at the node (max DOF = 1)")
+        ax.figure.colorbar(sc, ax=ax, label="|x| at the node (largest DOF component = 1)")
         ax.set_aspect("equal")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
