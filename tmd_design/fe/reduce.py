@@ -40,6 +40,7 @@ class Reduction:
     dof_names: tuple[str, ...]
     n_modes: int
     attachment_dofs: tuple[str, ...]
+    n_friction_vectors: int = 0
 
 
 def _augment(B: np.ndarray, X: np.ndarray, M, keep: int | None = None) -> np.ndarray:
@@ -82,6 +83,7 @@ def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = ()
         lu = sla.splu((model.K_s + shift * model.M).tocsc())
     if friction_vectors and model.K_f.nnz:
         B = _augment(B, lu.solve(model.K_f @ Phi), model.M, friction_vectors)
+    n_friction = B.shape[1] - Phi.shape[1]
     if correction and idx:
         E = sp.csc_matrix((np.ones(len(idx)), (idx, range(len(idx)))), shape=(model.n_dof, len(idx)))
         B = _augment(B, lu.solve(E.toarray()), model.M)
@@ -97,7 +99,7 @@ def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = ()
     def proj(A):
         return None if A is None else T.T @ (A @ T)
     return Reduction(T, proj(model.M), proj(model.D), proj(model.K_s), proj(model.K_f), proj(model.D_f), names,
-                     Phi.shape[1], tuple(attachment_dofs) if correction else ())
+                     Phi.shape[1], tuple(attachment_dofs) if correction else (), n_friction)
 
 
 def reduced_host(model: FEModel, red: Reduction, reference_masses: dict[str, float]) -> SymbolicModel:
@@ -105,6 +107,7 @@ def reduced_host(model: FEModel, red: Reduction, reference_masses: dict[str, flo
     host = matrix_model(_sym(red.M), red.D, _sym(red.K_s), red.K_f, model.mu, red.dof_names, D_f=red.D_f)
     return host.with_reference_masses(reference_masses,
                                       f"FE model of {model.n_dof} DOFs reduced to {red.n_modes} real modes"
+                                      + (f" + {red.n_friction_vectors} friction vectors" if red.n_friction_vectors else "")
                                       + (f" + static attachment modes at {', '.join(red.attachment_dofs)}"
                                          if red.attachment_dofs else ""))
 
