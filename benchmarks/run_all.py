@@ -412,8 +412,18 @@ def closing_note(results: dict) -> str:
         if lighter:
             out.append(f"- **Designer not ahead on `min_mass`:** {', '.join(lighter)} found a verified-feasible design as light "
                        "in less time.")
+    ds = results.get("designer_scaling", {}).get("data")
+    if ds:
+        out.append("- **Host size, measured with the band formulation (section 8)** (this supersedes section 4's "
+                   "host-size rows where section 4 is older): " + "; ".join(
+                       f"{r['size']} DOFs x {r['n_tmd']} TMD: designer "
+                       + (f"{r['contenders']['designer']['median_time_s']:.3g} s" if r['contenders'].get('designer', {}).get('status') == 'ok'
+                          else r['contenders'].get('designer', {}).get('status', '-'))
+                       + (f" vs SLSQP {r['contenders']['slsqp_centre']['median_time_s']:.3g} s"
+                          if r['contenders'].get('slsqp_centre', {}).get('status') == 'ok' else "")
+                       for r in ds["scaling"]) + ".")
     sc = results.get("scaling", {}).get("data")
-    if sc:
+    if sc and not ds:
         bad = [r for r in sc["host_dofs"]["rows"] if r.get("status") != "ok" or not r.get("verified", True)]
         if bad:
             out.append("- **Host size is the designer's weak axis:** " + "; ".join(
