@@ -113,3 +113,18 @@ def test_sweep_data_sit_next_to_the_figures_and_load_as_a_table(seed_run):
         assert "pip install pandas" in str(exc)
     else:
         assert len(df) == len(rows)
+
+
+def test_result_objects_draw_on_a_given_axis(seed_run):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    r = td.load_result(seed_run)
+    fig, ax = plt.subplots()
+    assert r.studies[-1].plot(ax) is fig  # a map draws on the axis it is given
+    fig2, axes = plt.subplots(1, 2)
+    assert r.studies[0].plot(axes) is fig2  # a sweep draws its two panels there
+    plt.close("all")
+

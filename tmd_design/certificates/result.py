@@ -161,6 +161,13 @@ class CertificatesResult:
     """The certificates of one design: frozen time (with the grid reference), the LMIs, timings."""
 
     kind: ClassVar[str] = "certificate"
+
+    def plot(self, ax=None):
+        """The certified bound against the drift with the LAPACK grid on the given axis or a new figure; returns the figure."""
+        from ..report.render.certificates import draw_certificate
+
+        return draw_certificate(self, ax)
+
     frozen: DecayRateCertificate
     lmi: LMICertificate | None
     frozen_widest_half_width: float | None

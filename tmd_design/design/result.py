@@ -78,6 +78,13 @@ class DesignResult:
     """
 
     kind: ClassVar[str] = "design_objective"
+
+    def plot(self, ax=None):
+        """The worst-case growth rate against the drift for the design and every baseline on the given axis or a new figure; returns the figure."""
+        from ..report.render.design import draw_drift_curves
+
+        return draw_drift_curves(self, ax)
+
     objective: str
     x: np.ndarray
     variables: list[dict[str, Any]]

@@ -58,6 +58,13 @@ class FloquetMap:
     """
 
     kind: ClassVar[str] = "floquet_map"
+
+    def plot(self, ax=None):
+        """The Floquet exponent map on the given axis or a new figure; returns the figure."""
+        from ..report.render.floquet import draw_map
+
+        return draw_map(self, ax)
+
     drift: Drift
     r0: float
     amplitudes: np.ndarray

@@ -34,6 +34,13 @@ class IdentifiedMode:
 
     kind: ClassVar[str] = "identified_mode"
 
+    def plot(self, axes=None):
+        """Signal, envelope, spectrum and poles (four axes) on the given axes or a new figure; returns the figure."""
+        from ..report.render.identification import draw_identification
+
+        return draw_identification(self, axes)
+
+
     frequency_hz: float
     growth_rate_per_s: float
     frequency_std_hz: float

@@ -64,6 +64,13 @@ class MonteCarloResult:
     """
 
     kind: ClassVar[str] = "monte_carlo_study"
+
+    def plot(self, ax=None):
+        """Histograms of the spectral abscissa of each design on the given axis or a new figure; returns the figure."""
+        from ..report.render.monte_carlo import draw_histograms
+
+        return draw_histograms(self, ax)
+
     name: str
     parameters: tuple[dict, ...]  # the scattered parameters' specifications
     correlation: np.ndarray = field(repr=False)

@@ -29,6 +29,13 @@ class RunResult:
     """
 
     kind: ClassVar[str] = "time_domain_run"
+
+    def plot(self, ax=None):
+        """The amplitude ratio on a log axis on the given axis or a new figure; returns the figure."""
+        from ..report.render.time_domain import draw_amplitude
+
+        return draw_amplitude(self, ax)
+
     scenario: str
     design: str
     trajectory: Trajectory
