@@ -128,3 +128,22 @@ def test_result_objects_draw_on_a_given_axis(seed_run):
     assert r.studies[0].plot(axes) is fig2  # a sweep draws its two panels there
     plt.close("all")
 
+
+
+def test_map_and_time_history_data_match_their_results(tmp_path):
+    import csv
+
+    problem = ROOT / "problems" / "seed_time_domain.yaml"
+    assert main([str(problem), "--out", str(tmp_path), "--quiet"]) == 0
+    folder = tmp_path / "seed_time_domain"
+    r = td.load_result(folder)
+    run = r.section("time_domain").runs[0]
+    data = np.loadtxt(folder / "data" / f"time_{run.scenario}_{run.design}.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(data[:, 0], run.trajectory.t_s)  # %.17g round-trips exactly
+    np.testing.assert_array_equal(data[:, 1:1 + run.trajectory.q.shape[1]], run.trajectory.q)
+    header = (folder / "data" / f"time_{run.scenario}_{run.design}.csv").read_text().splitlines()[0].split(",")
+    assert header == list(run.rows()[0])
+    for study in r.studies:
+        if study.kind == "map":
+            rows = list(csv.DictReader((folder / "data" / f"map_{study.name}.csv").open()))
+            assert len(rows) == study.spectral_abscissa.size

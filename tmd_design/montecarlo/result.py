@@ -87,6 +87,23 @@ class MonteCarloResult:
     def n_samples(self) -> int:
         return int(self.samples.shape[0])
 
+    def rows(self) -> list[dict]:
+        """One row per sample: the scattered parameters and each design's spectral abscissa [1/s]."""
+        names = [p["parameter"] for p in self.parameters]
+        cols = {n: self.samples[:, k] for k, n in enumerate(names)}
+        for d in self.designs:
+            cols[f"spectral_abscissa_per_s_{d.name}"] = d.spectral_abscissa_per_s
+            cols[f"unstable_{d.name}"] = d.unstable
+        keys = list(cols)
+        return [{k: (bool(cols[k][i]) if k.startswith("unstable_") else float(cols[k][i])) for k in keys}
+                for i in range(self.n_samples)]
+
+    def to_dataframe(self):
+        """:meth:`rows` as a pandas DataFrame (pandas optional)."""
+        from ..tabular import to_dataframe
+
+        return to_dataframe(self.rows())
+
     def design(self, name: str) -> DesignOutcome:
         for d in self.designs:
             if d.name == name:

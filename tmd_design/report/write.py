@@ -7,6 +7,8 @@ import json
 import shutil
 from pathlib import Path
 
+import numpy as np
+
 from ..export import write_exports
 from ..tabular import write_csv
 from .figures import Figures
@@ -42,9 +44,7 @@ def write_report(result, out_root: Path) -> Path:
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
         if "cea" in data:
             write_csv(tmp / "cea_modes.csv", data["cea"]["modes"])
-        for study in result.studies:
-            if getattr(study, "kind", "") == "sweep":  # the root loci behind the sweep figures
-                write_csv(tmp / "data" / f"sweep_{study.name}.csv", study.rows())
+        write_data(result, tmp / "data")
         if result.designs:
             write_exports(result, tmp)
         save_result(result, tmp)
@@ -52,3 +52,26 @@ def write_report(result, out_root: Path) -> Path:
         shutil.rmtree(failed, ignore_errors=True)
     return target
 
+
+
+# A CSV beyond this many rows is not something to open in a spreadsheet; result.pkl has the rest.
+MAX_CSV_ROWS = 200_000
+
+
+def write_data(result, folder: Path) -> None:
+    """The numbers behind the figures as CSV: sweeps, maps, Monte Carlo samples, time histories."""
+    for study in result.studies:
+        if getattr(study, "kind", "") in ("sweep", "map"):
+            write_csv(folder / f"{study.kind}_{study.name}.csv", study.rows())
+    mc = result.section("monte_carlo")
+    for r in getattr(mc, "results", ()):
+        if r.n_samples <= MAX_CSV_ROWS:
+            write_csv(folder / f"monte_carlo_{r.name}.csv", r.rows())
+    td = result.section("time_domain")
+    for run in getattr(td, "runs", ()):
+        tr = run.trajectory
+        if len(tr.t_s) <= MAX_CSV_ROWS:  # the same columns as run.rows(), written in one numpy call
+            head = ["t_s", *(f"q_{d}_m" for d in tr.dof_names), *(f"v_{d}_m_per_s" for d in tr.dof_names)]
+            folder.mkdir(parents=True, exist_ok=True)
+            np.savetxt(folder / f"time_{run.scenario}_{run.design}.csv", np.column_stack([tr.t_s, tr.q, tr.v]),
+                       delimiter=",", header=",".join(head), comments="", fmt="%.17g")

@@ -31,6 +31,17 @@ class MapResult:
     description: str = ""
     markers: tuple[tuple[str, float, float], ...] = ()
 
+    def rows(self) -> list[dict]:
+        """One row per grid point: the two parameters and the spectral abscissa [1/s]."""
+        return [{self.x_parameter: float(x), self.y_parameter: float(y), "spectral_abscissa_per_s": float(self.spectral_abscissa[i, j])}
+                for i, y in enumerate(self.y) for j, x in enumerate(self.x)]
+
+    def to_dataframe(self):
+        """:meth:`rows` as a pandas DataFrame (pandas optional)."""
+        from ..tabular import to_dataframe
+
+        return to_dataframe(self.rows())
+
     @property
     def stable_fraction(self) -> float:
         """Fraction of grid points with spectral abscissa <= the numerical-zero tolerance."""

@@ -36,6 +36,23 @@ class RunResult:
 
         return draw_amplitude(self, ax)
 
+    def rows(self) -> list[dict]:
+        """One row per output time: t [s], every displacement [m] and velocity [m/s]."""
+        tr = self.trajectory
+        out = []
+        for i, t in enumerate(tr.t_s):
+            row = {"t_s": float(t)}
+            row.update({f"q_{d}_m": float(tr.q[i, k]) for k, d in enumerate(tr.dof_names)})
+            row.update({f"v_{d}_m_per_s": float(tr.v[i, k]) for k, d in enumerate(tr.dof_names)})
+            out.append(row)
+        return out
+
+    def to_dataframe(self):
+        """:meth:`rows` as a pandas DataFrame (pandas optional)."""
+        from ..tabular import to_dataframe
+
+        return to_dataframe(self.rows())
+
     scenario: str
     design: str
     trajectory: Trajectory
