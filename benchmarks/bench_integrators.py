@@ -13,7 +13,9 @@ Problems (all in nondimensional time tau = omega_ref t with state z = [q, q'/ome
 
 Timing: median wall time over repeats of the integration call; for CasADi the one-off set-up
 (building the integrator) is reported separately. scipy evaluates the right-hand side through a
-compiled-graph CasADi Function (the same expression), so both sides use the same model code.
+compiled-graph CasADi Function (the same expression), so both sides use the same model code; on
+the time-invariant problems scipy also runs as a strong user would write it, with a numpy
+matrix-vector right-hand side (and the exact Jacobian for LSODA): ``scipy ... (numpy rhs)``.
 
 Run: ``python benchmarks/bench_integrators.py [--repeats 5] [--rtol 1e-8]``; writes
 benchmarks/results_integrators.json and prints a table.
@@ -141,6 +143,20 @@ def run_problem(name, model, values, variations, duration, rtol, repeats):
             sol = solve_ivp(rhs, (0, tau_out[-1]), z0, method=meth, t_eval=tau_out, rtol=rtol, atol=atol)
             times.append(time.perf_counter() - t0)
         record(f"scipy {meth}", 0.0, times, sol.y.T, f"rtol {rtol:g}, nfev {sol.nfev}")
+    if lti:
+        # What a strong scipy user writes for a linear time-invariant system: a numpy matrix-vector
+        # right-hand side and, for the implicit methods, the constant Jacobian.
+        Ad = S @ A0 @ np.linalg.inv(S) / w
+        for meth in ("DOP853", "LSODA", "RK45"):
+            kw = {"jac": lambda s, y: Ad} if meth == "LSODA" else {}
+            times = []
+            for _ in range(repeats):
+                t0 = time.perf_counter()
+                sol = solve_ivp(lambda s, y: Ad @ y, (0, tau_out[-1]), z0, method=meth, t_eval=tau_out, rtol=rtol,
+                                atol=atol, **kw)
+                times.append(time.perf_counter() - t0)
+            record(f"scipy {meth} (numpy rhs)", 0.0, times, sol.y.T,
+                   f"rtol {rtol:g}, nfev {sol.nfev}" + (", exact Jacobian" if kw else ""))
     return rows
 
 

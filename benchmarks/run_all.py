@@ -207,7 +207,10 @@ def sec_integrators(d: dict) -> tuple[str, list[str]]:
         ratio = f", {min(r['median_s'] for r in sc) / best['median_s']:.1f}x faster than the best scipy" if sc and not best["method"].startswith("scipy") else ""
         head.append(f"integrators, {prob}: fastest with rel. error < 1e-4 is {best['method']} "
                     f"({1e3 * best['median_s']:.2f} ms{ratio})")
-    txt = (f"rtol {d['rtol']}, median [min, max] of {d['repeats']} repeats in ms; error = max abs deviation / max |reference|.\n\n"
+    txt = (f"rtol {d['rtol']}, median [min, max] of {d['repeats']} repeats in ms; error = max abs deviation / max |reference|. "
+           "`scipy ... (numpy rhs)`: the right-hand side a strong scipy user writes for a time-invariant system (numpy "
+           "matrix-vector product, exact Jacobian for LSODA); the other scipy rows call a CasADi Function, and the "
+           "time-varying problems have only those (a numpy version of their drift was not written).\n\n"
            + table(["problem", "method", "setup [ms]", "time [ms]", "rel. error", "reference", "note"], body))
     return txt, head
 
