@@ -198,8 +198,22 @@ def draw_amplitude(run, ax=None):
     if tr.diverged:
         ax.axhline(tr.divergence_factor, color="r", ls=":", lw=0.8, label=f"divergence {tr.divergence_factor:g}x")
     ax.set_ylabel("amplitude ratio [-]")
+    # Below a millionth of the initial amplitude the curve is the integrator's error, not response.
+    _floor(ax)
     ax.legend(fontsize=7, loc="upper left")
     return ax.figure
+
+
+AMPLITUDE_FLOOR = 1e-6
+
+
+def _floor(ax) -> None:
+    """Cut a log amplitude-ratio axis at 1e-6 of the initial amplitude: below it the curve is the
+    integrator's error (rtol ~1e-8 of the largest state), not response."""
+    lo, hi = ax.get_ylim()
+    if lo < AMPLITUDE_FLOOR:
+        ax.set_ylim(AMPLITUDE_FLOOR, max(hi, 10 * AMPLITUDE_FLOOR))
+        ax.axhline(AMPLITUDE_FLOOR, color="0.6", lw=0.6, ls="--", label="floor: 1e-6 of the initial amplitude")
 
 
 def draw_phase_portrait(run, ax=None):
@@ -271,6 +285,7 @@ def draw_comparison(study, scenario: str, axes=None):
     fac = runs[0].trajectory.divergence_factor
     ax1.axhline(fac, color="r", ls=":", lw=0.8, label=f"divergence threshold {fac:g}x")
     ax1.set_ylabel("||z|| / ||z(0)|| [-]")
+    _floor(ax1)
     ax1.legend(fontsize=8)
     mark_zero(ax2, "sigma = 0")
     ax2.set_ylabel("frozen-time spectral abscissa [1/s]")
