@@ -97,7 +97,7 @@ class PreparedInterval:
         if not lapack_ok:
             reason = (
                 f"spectral abscissa {self.point_abscissa * w:.6g} 1/s at r = {self.point_r:g} "
-                f"is not below -{beta * w:.6g} 1/s"
+                f"is not below {-beta * w if beta else 0.0:.6g} 1/s"
             )
         elif not routh_ok:
             reason = f"Hurwitz minors at r = {self.point_r:g} not all positive (disagrees with LAPACK)"
