@@ -105,6 +105,29 @@ def pygranso_available() -> tuple[bool, str]:
     return True, "pygranso + torch import (numpy.core.numeric.Inf shim applied)"
 
 
+def torch_abscissa(Mh, Dh, Kh, tmds, w: float, ns: int):
+    """(ns,) spectral abscissa [1/s] of host stacks with TMDs ``(dof index, m, k, d)`` (tensors of
+    length ns) stamped by the project's own :func:`~tmd_design.models.tmd.stamp_tmd`; torch, so
+    PyGRANSO gets exact subgradients through ``eigvals``."""
+    import torch
+
+    from tmd_design.core.tmd import stamp_tmd
+
+    nh = Mh.shape[-1]
+    n = nh + len(tmds)
+    M = torch.zeros(ns, n, n, dtype=torch.double)
+    D, K = torch.zeros_like(M), torch.zeros_like(M)
+    M[:, :nh, :nh], D[:, :nh, :nh], K[:, :nh, :nh] = Mh, Dh, Kh
+    for i, (j, m, k, d) in enumerate(tmds):
+        stamp_tmd(M, D, K, j, nh + i, m, k, d)
+    Minv = torch.linalg.inv(M)
+    A = torch.zeros(ns, 2 * n, 2 * n, dtype=torch.double)
+    A[:, :n, n:] = torch.eye(n, dtype=torch.double)
+    A[:, n:, :n] = -Minv @ K / w**2
+    A[:, n:, n:] = -Minv @ D / w
+    return torch.linalg.eigvals(A).real.max(dim=-1).values * w
+
+
 def pygranso_solve(s, objective: str, x0: np.ndarray, maxit: int) -> tuple[np.ndarray, dict]:
     """PyGRANSO on the nondimensional spectral abscissa (torch eigvals, exact subgradients)."""
     import torch
@@ -118,7 +141,7 @@ def pygranso_solve(s, objective: str, x0: np.ndarray, maxit: int) -> tuple[np.nd
     fac = torch.tensor(scen.tolerance_factors)
     j = s.host.dof_names.index(sp.tmds[0].dof)
     mh = sp.host_mass_kg[0]
-    nh, ns = s.host.n_dof, len(scen)
+    ns = len(scen)
     lo_t, hi_t = torch.tensor(lo), torch.tensor(hi)
     margin = _margin(s, objective)
 
@@ -127,23 +150,7 @@ def pygranso_solve(s, objective: str, x0: np.ndarray, maxit: int) -> tuple[np.nd
         m = xe[:, 0] * mh
         om = xe[:, 1] * w
         k, d = m * om**2, 2 * xe[:, 2] * m * om
-        n = nh + 1
-        M = torch.zeros(ns, n, n, dtype=torch.double)
-        D = torch.zeros_like(M)
-        K = torch.zeros_like(M)
-        M[:, :nh, :nh], D[:, :nh, :nh], K[:, :nh, :nh] = Mh, Dh, Kh
-        M[:, nh, nh] = m
-        for Z, c in ((K, k), (D, d)):
-            Z[:, j, j] += c
-            Z[:, nh, nh] += c
-            Z[:, j, nh] -= c
-            Z[:, nh, j] -= c
-        Minv = torch.linalg.inv(M)
-        A = torch.zeros(ns, 2 * n, 2 * n, dtype=torch.double)
-        A[:, :n, n:] = torch.eye(n, dtype=torch.double)
-        A[:, n:, :n] = -Minv @ K / w**2
-        A[:, n:, n:] = -Minv @ D / w
-        return torch.linalg.eigvals(A).real.max(dim=-1).values * w
+        return torch_abscissa(Mh, Dh, Kh, [(j, m, k, d)], w, ns)
 
     def comb(X):
         u = X.u

@@ -113,6 +113,7 @@ def one(contender: str, n: int, n_tmd: int, formulation: str = "auto") -> dict[s
 def pygranso_solve_n(s, x0: np.ndarray, maxit: int) -> tuple[np.ndarray, dict]:
     """PyGRANSO on the sampled worst case for any number of TMDs (torch eigvals, exact subgradients)."""
     import torch
+    from bench_design_baselines import torch_abscissa
     from pygranso.pygranso import pygranso
     from pygranso.pygransoStruct import pygransoStruct
 
@@ -123,34 +124,19 @@ def pygranso_solve_n(s, x0: np.ndarray, maxit: int) -> tuple[np.ndarray, dict]:
     Mh, Dh, Kh = (torch.tensor(H) for H in scen.host_stacks(s.host))
     fac = torch.tensor(scen.tolerance_factors)
     dofs = [s.host.dof_names.index(t.dof) for t in sp.tmds]
-    nh, ns, nt = s.host.n_dof, len(scen), sp.n_tmd
+    ns = len(scen)
     base = torch.tensor(sp.center())
     lo_t, hi_t, free_t = torch.tensor(lo), torch.tensor(hi), torch.tensor(free)
 
     def growth(u):
         x = base.clone().index_put((free_t,), lo_t + (hi_t - lo_t) * u.reshape(-1))
         xe = x[None, :] * fac
-        n = nh + nt
-        M = torch.zeros(ns, n, n, dtype=torch.double)
-        D, K = torch.zeros_like(M), torch.zeros_like(M)
-        M[:, :nh, :nh], D[:, :nh, :nh], K[:, :nh, :nh] = Mh, Dh, Kh
+        tmds = []
         for i, j in enumerate(dofs):
-            r = nh + i
             m = xe[:, 3 * i] * sp.host_mass_kg[i]
             om = xe[:, 3 * i + 1] * w
-            k, d = m * om**2, 2 * xe[:, 3 * i + 2] * m * om
-            M[:, r, r] = m
-            for Z, c in ((K, k), (D, d)):
-                Z[:, j, j] += c
-                Z[:, r, r] += c
-                Z[:, j, r] -= c
-                Z[:, r, j] -= c
-        Minv = torch.linalg.inv(M)
-        A = torch.zeros(ns, 2 * n, 2 * n, dtype=torch.double)
-        A[:, :n, n:] = torch.eye(n, dtype=torch.double)
-        A[:, n:, :n] = -Minv @ K / w**2
-        A[:, n:, n:] = -Minv @ D / w
-        return torch.linalg.eigvals(A).real.max(dim=-1).values * w
+            tmds.append((j, m, m * om**2, 2 * xe[:, 3 * i + 2] * m * om))
+        return torch_abscissa(Mh, Dh, Kh, tmds, w, ns)
 
     def comb(X):
         u = X.u

@@ -196,6 +196,8 @@ def test_fe_problem_end_to_end_with_placement_and_full_model_verification(tmp_pa
     assert ranking[0] == "q23"
     assert (folder / "cea_modes.csv").exists()
     fv = data["fe_verification"]["designs"][0]
+    # All 24 modes are kept here, so reduced and full differ only by the attachment basis and ARPACK's
+    # tolerance; 0.5 1/s is a loose bound (about 3 % of the ~18 1/s decay rate), not a measured value.
     assert fv["spectral_abscissa_full_per_s"] == pytest.approx(fv["spectral_abscissa_reduced_per_s"], abs=0.5)
     assert code == (0 if data["status"] == "ok" else 1)
 

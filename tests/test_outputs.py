@@ -147,3 +147,18 @@ def test_map_and_time_history_data_match_their_results(tmp_path):
         if study.kind == "map":
             rows = list(csv.DictReader((folder / "data" / f"map_{study.name}.csv").open()))
             assert len(rows) == study.spectral_abscissa.size
+
+
+
+def test_the_verdict_says_how_good_a_verified_design_is():
+    # Verification proves the number; the verdict must also give the optimality record's gaps
+    # (the shipped main problem's own summary.json is the source of the numbers).
+    from tmd_design.report.verdict import verdict, verdict_markdown
+
+    summary = json.loads((ROOT / "results" / "brake_moan_260hz" / "summary.json").read_text())
+    o = summary["design"]["optimality"]
+    text = verdict_markdown(verdict(summary))
+    assert f"gap to the best of {o['screened_points']} screened points {o['gap_to_screened_per_s']:+.4g} 1/s" in text
+    for name, gap in o["gap_to_baselines_per_s"].items():
+        assert f"{name} {gap:+.4g}" in text
+    assert ("check **passed**" if o["passed"] else "check **FAILED**") in text

@@ -47,7 +47,7 @@ def _problem_parser() -> argparse.ArgumentParser:
 def run_one(path: Path, args: argparse.Namespace) -> int:
     from .pipeline import run
     from .pipeline.preflight import preflight
-    from .report.write import write_report
+    from .report.write import write_report_data
     from .spec.loader import ProblemError
     from .spec.problem import load_problem, physics_warnings
 
@@ -69,10 +69,9 @@ def run_one(path: Path, args: argparse.Namespace) -> int:
         print(f"{path}: the problem is too large for this machine or its numbers overflow "
               f"({type(exc).__name__}); reduce points, samples or ranges. Earlier reports are kept.", file=sys.stderr)
         return EXIT_FAILED
-    folder = write_report(result, args.out)
+    folder, data = write_report_data(result, args.out)
     for msg in result.messages:
         print(f"{path}: {msg}", file=sys.stderr)
-    data = json.loads((folder / "summary.json").read_text(encoding="utf-8"))
     if getattr(args, "json", False):
         print(json.dumps(data, separators=(",", ":")), flush=True)
     else:
@@ -88,6 +87,10 @@ def result_line(path: Path, data: dict, folder: Path) -> str:
         parts.append("robustly stable" if v["robustly_stable"] else "NOT robustly stable")
         parts.append(f"worst case {v['worst_case_growth_rate_per_s']:+.4g} 1/s"
                      + ("" if v["verified"] else " (NOT verified)"))
+        o = v.get("optimality")
+        gap = o.get("gap_to_screened_per_s") if o else None
+        if gap is not None:
+            parts.append(f"gap to best screened {gap:+.3g} 1/s, optimality {'passed' if o['passed'] else 'FAILED'}")
     return f"{path}: {', '.join(parts)}: {folder}/report.md"
 
 

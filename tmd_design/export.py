@@ -16,6 +16,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .core.tmd import stamp_tmd
+
 
 @dataclass(frozen=True)
 class SecondOrder:
@@ -63,13 +65,7 @@ def second_order(result, design: str = "no_tmd") -> SecondOrder:
     M, D, K = (np.zeros((n + a, n + a)) for _ in range(3))
     M[:n, :n], D[:n, :n], K[:n, :n] = host.M, host.D, host.K
     for i, t in enumerate(tmds):
-        j, r = host.dof_names.index(t["dof"]), n + i
-        M[r, r] = t["m_kg"]
-        for Z, c in ((D, t["d_N_s_per_m"]), (K, t["k_N_per_m"])):
-            Z[j, j] += c
-            Z[r, r] += c
-            Z[j, r] -= c
-            Z[r, j] -= c
+        stamp_tmd(M, D, K, host.dof_names.index(t["dof"]), n + i, t["m_kg"], t["k_N_per_m"], t["d_N_s_per_m"])
     return SecondOrder(M, D, K, tuple(host.dof_names) + tuple(t["name"] for t in tmds))
 
 

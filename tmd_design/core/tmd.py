@@ -126,3 +126,22 @@ class TMD:
                 "m_kg": float(self.m_kg), "k_N_per_m": float(self.k_N_per_m), "d_N_s_per_m": float(self.d_N_s_per_m),
                 "frequency_hz": self.frequency_hz, "host_mass_kg": float(self.host_mass_kg),
                 "reference_frequency_hz": float(self.reference_frequency_hz)}
+
+
+def stamp_tmd(M, D, K, j: int, r: int, m, k, d) -> None:
+    """Add a TMD (mass m at row r, spring k and damper d to host DOF j) to M, D, K in place.
+
+    Works on CasADi SX, on numpy stacks and on torch tensors (the last two axes are the matrix axes), so the
+    symbolic model and the numeric verification share one topology.
+    """
+    symbolic = type(M).__module__.startswith("casadi")  # CasADi SX indexes 2-D only; no import needed here
+
+    def at(a: int, b: int) -> tuple:
+        return (a, b) if symbolic else (..., a, b)
+
+    M[at(r, r)] = m
+    for X, c in ((K, k), (D, d)):
+        X[at(j, j)] += c
+        X[at(r, r)] += c
+        X[at(j, r)] -= c
+        X[at(r, j)] -= c

@@ -114,11 +114,11 @@ def check_mode(model: FEModel, mode: ComplexMode, mu: float | None = None) -> Mo
     r = lam**2 * (M @ x) + lam * (D @ x) + K @ x
     scale = abs(lam) ** 2 * np.linalg.norm(M @ x) + abs(lam) * np.linalg.norm(D @ x) + np.linalg.norm(K @ x)
     residual = float(np.linalg.norm(r) / scale) if scale else float("nan")
-    full, diff, msg = _full_eigenvalue(M, D, K, lam)
+    full, diff, msg = full_eigenvalue(M, D, K, lam)
     return ModeCheck(mode.index, lam, full, diff, residual, msg)
 
 
-def _full_eigenvalue(M, D, K, lam: complex) -> tuple[complex | None, float | None, str]:
+def full_eigenvalue(M, D, K, lam: complex) -> tuple[complex | None, float | None, str]:
     """The eigenvalue of the full pencil A z = lambda B z (A = [[0, I], [-K, -D]], B = diag(I, M))
     nearest ``lam``, by ARPACK shift-invert. (A - sigma B)^-1 is applied exactly through the n x n
     factorisation of Q = K + sigma D + sigma^2 M (for r = [r1; r2]: x = -Q^-1 (r2 + (D + sigma M) r1),

@@ -43,6 +43,23 @@ class FEModel:
             return self.D
         return (self.D + (self.mu if mu is None else mu) * self.D_f).tocsr()
 
+    def with_tmds(self, tmds, stiffness_scale: float = 1.0) -> tuple[sp.csc_matrix, sp.csc_matrix, sp.csc_matrix]:
+        """M, D, K of the full model with TMDs ``(dof, m_kg, k_N_per_m, d_N_s_per_m)`` as extra DOFs
+        (after the model's own), each a mass joined to its DOF by a spring and a damper."""
+        n, a = self.n_dof, len(tmds)
+        N = n + a
+
+        def pad(A):
+            return sp.bmat([[A, None], [None, sp.csc_matrix((a, a))]], format="csc")
+
+        M = pad(self.M) + sp.csc_matrix(([t[1] for t in tmds], (range(n, N), range(n, N))), shape=(N, N))
+        D, K = pad(self.damping()), pad(self.stiffness(stiffness_scale=stiffness_scale))
+        for i, (dof, _, k, d) in enumerate(tmds):
+            v = sp.csc_matrix(([1.0, -1.0], ([self.index(dof), n + i], [0, 0])), shape=(N, 1))
+            D = D + d * (v @ v.T)
+            K = K + k * (v @ v.T)
+        return M.tocsc(), D.tocsc(), K.tocsc()
+
     def index(self, dof: str) -> int:
         try:
             return self.dof_names.index(dof)

@@ -23,7 +23,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from ..models import SymbolicModel, matrix_model
-from .cea import RealModes, _full_eigenvalue
+from .cea import RealModes, full_eigenvalue
 from .model import FEModel
 
 
@@ -146,8 +146,8 @@ def attachment_error(model: FEModel, modes: RealModes, dof: str, m_kg: float, k_
         K = red.K_s * 1.0 + model.mu * red.K_f
         D = red.D + (model.mu * red.D_f if red.D_f is not None else 0.0)
         lam[corr] = _nearest(_with_tmd_dense(red.M, D, K, row, m_kg, k_N_per_m, d_N_s_per_m), target)
-    Mf, Df, Kf = _with_tmd_sparse(model, j, m_kg, k_N_per_m, d_N_s_per_m)
-    full, _, _ = _full_eigenvalue(Mf, Df, Kf, lam[True])
+    Mf, Df, Kf = model.with_tmds([(dof, m_kg, k_N_per_m, d_N_s_per_m)])
+    full, _, _ = full_eigenvalue(Mf, Df, Kf, lam[True])
     def err(v):
         return None if full is None else float(abs(v - full) / abs(full))
     return AttachmentError(dof, full, lam[True], lam[False], err(lam[True]), err(lam[False]))
@@ -166,14 +166,6 @@ def _with_tmd_dense(M, D, K, row, m, k, d):
             B += c * np.outer(v, v)
         out.append(B)
     return out
-
-
-def _with_tmd_sparse(model: FEModel, j: int, m, k, d):
-    n = model.n_dof
-    v = sp.csc_matrix((np.array([1.0, -1.0]), ([j, n], [0, 0])), shape=(n + 1, 1))
-    pad = lambda A: sp.bmat([[A, None], [None, sp.csc_matrix((1, 1))]], format="csc")  # noqa: E731
-    M = pad(model.M) + sp.csc_matrix(([m], ([n], [n])), shape=(n + 1, n + 1))
-    return M, pad(model.damping()) + d * (v @ v.T), pad(model.stiffness()) + k * (v @ v.T)
 
 
 def _nearest(mats, target: complex) -> complex:

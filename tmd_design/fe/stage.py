@@ -7,11 +7,10 @@ from __future__ import annotations
 import time
 
 import numpy as np
-import scipy.sparse as sp
 
 from ..context import OK, Context, Outcome
 from ..progress import RunOptions, progress, status
-from .cea import check_mode, mode_table, participation
+from .cea import check_mode, full_eigenvalue, mode_table, participation
 from .host import FEHost
 from .model import FEModel
 from .reduce import attachment_error, modal_mass
@@ -133,21 +132,7 @@ def verification_applies(problem) -> bool:
     return problem.model.family == "fe" and problem.design is not None
 
 
-def _full_with_tmds(model: FEModel, tmds, stiffness_scale: float):
-    n, a = model.n_dof, len(tmds)
-    N = n + a
-    pad = lambda A: sp.bmat([[A, None], [None, sp.csc_matrix((a, a))]], format="csc")  # noqa: E731
-    M = pad(model.M) + sp.csc_matrix(([t.m_kg for t in tmds], (range(n, N), range(n, N))), shape=(N, N))
-    D, K = pad(model.damping()), pad(model.stiffness(stiffness_scale=stiffness_scale))
-    for i, t in enumerate(tmds):
-        v = sp.csc_matrix(([1.0, -1.0], ([model.index(t.dof), n + i], [0, 0])), shape=(N, 1))
-        D = D + t.d_N_s_per_m * (v @ v.T)
-        K = K + t.k_N_per_m * (v @ v.T)
-    return M.tocsc(), D.tocsc(), K.tocsc()
-
-
 def run_verification(spec, ctx: Context) -> FEVerification:
-    from ..fe.cea import _full_eigenvalue
     from ..stability import modes as reduced_modes
 
     t0 = time.perf_counter()
@@ -174,10 +159,10 @@ def run_verification(spec, ctx: Context) -> FEVerification:
             lam = np.asarray(md.eigenvalues)
             lam = lam[lam.imag >= 0]
             top = lam[np.argsort(-lam.real)[:3]]
-            M, D, K = _full_with_tmds(fe.model, design.tmds, s)
+            M, D, K = fe.model.with_tmds([(t.dof, t.m_kg, t.k_N_per_m, t.d_N_s_per_m) for t in design.tmds], s)
             rows = []
             for l in top:
-                full, diff, msg = _full_eigenvalue(M, D, K, complex(l))
+                full, diff, msg = full_eigenvalue(M, D, K, complex(l))
                 rows.append({"eigenvalue_reduced": complex(l), "eigenvalue_full": full, "relative_difference": diff,
                              "frequency_hz": abs(l.imag) / (2 * np.pi), "message": msg})
             sa_red = float(top[0].real)

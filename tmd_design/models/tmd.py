@@ -12,25 +12,8 @@ from collections.abc import Sequence
 
 import casadi as ca
 
-from ..core.tmd import TMD, tmd_parameter_names
+from ..core.tmd import TMD, stamp_tmd, tmd_parameter_names  # stamp_tmd re-exported for the models
 from .base import SymbolicModel
-
-
-def stamp_tmd(M, D, K, j: int, r: int, m, k, d) -> None:
-    """Add a TMD (mass m at row r, spring k and damper d to host DOF j) to M, D, K in place.
-
-    Works on CasADi SX and on numpy stacks (the last two axes are the matrix axes), so the
-    symbolic model and the numeric verification share one topology.
-    """
-    def at(a: int, b: int) -> tuple:
-        return (a, b) if isinstance(M, ca.SX) else (..., a, b)
-
-    M[at(r, r)] = m
-    for X, c in ((K, k), (D, d)):
-        X[at(j, j)] += c
-        X[at(r, r)] += c
-        X[at(j, r)] -= c
-        X[at(r, j)] -= c
 
 
 def with_tmds(host: SymbolicModel, tmds: Sequence[TMD]) -> SymbolicModel:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import difflib
+
 from ..context import Context
 from ..spec.loader import Located, ProblemError, dotted
 from ..spec.problem import Problem
@@ -52,8 +54,6 @@ def check_names(problem: Problem, ctx: Context, located: Located) -> None:
     dofs = ctx.host.dof_names
     for i, t in enumerate(problem.design.tmds if problem.design is not None else ()):
         if t.dof not in dofs:
-            import difflib
-
             close = difflib.get_close_matches(t.dof, dofs, n=1, cutoff=0.6)
             hint = f"; did you mean '{close[0]}'?" if close else ""
             shown = ", ".join(dofs) if len(dofs) <= 12 else ", ".join(dofs[:12]) + ", ..."

@@ -48,6 +48,8 @@ def verdict(summary: dict) -> dict | None:
                 elif abs(v[key] - lo) <= 1e-6 * max(1.0, abs(lo)):
                     at_bound.append(f"{v['name']}.{key} at its lower bound {lo:g}")
     out["active_bounds"] = at_bound
+    # Verification proves the reported value; how good the design is comes from the optimality record.
+    out["optimality"] = d.get("optimality")
     td = summary.get("time_domain") or {}
     runs = td.get("runs") if isinstance(td, dict) else None
     if runs:
@@ -72,6 +74,19 @@ def verdict_markdown(v: dict) -> str:
            f"the optimiser's worst-case growth rate {v['worst_case_growth_rate_per_s']:.4g} 1/s is NOT verified "
            f"(IPOPT `{v['solver_status']}` or the dense LAPACK check disagrees; worst at {at}).")
     )
+    o = v.get("optimality")
+    if o:
+        sfx = "_per_s" if v["objective"] == "min_max_growth" else "_mass_ratio"
+        unit = "1/s" if sfx == "_per_s" else "total mass ratio"
+        gap = o.get(f"gap_to_screened{sfx}")
+        base = o.get(f"gap_to_baselines{sfx}") or {}
+        lines.append("")
+        lines.append(
+            f"How good (optimality, separate from verification): gap to the best of {o['screened_points']} screened "
+            f"points {_f(gap, '+.4g')} {unit}"
+            + (", to the baselines " + ", ".join(f"{k} {val:+.4g}" for k, val in base.items()) if base else "")
+            + f" (negative: this design is better); {o['starts_agreeing']} of {o['starts']} starts agree; check "
+            + ("**passed**." if o["passed"] else f"**FAILED**: {o['reason']}."))
     if v["certified_decay_rate_per_s"] is not None:
         a, b = v["certified_interval_factor"]
         lines.append("")

@@ -22,7 +22,12 @@ FIG_DIR = "figures"
 
 
 def write_report(result, out_root: Path) -> Path:
-    """Write ``out_root/NAME/`` atomically; returns the final folder.
+    """Write ``out_root/NAME/`` atomically; returns the final folder (see :func:`write_report_data`)."""
+    return write_report_data(result, out_root)[0]
+
+
+def write_report_data(result, out_root: Path) -> tuple[Path, dict]:
+    """Write ``out_root/NAME/`` atomically; returns the final folder and the summary.json content.
 
     A failed run (a solve that did not meet its target, an infeasible design) writes its
     diagnostic report to ``NAME.failed/`` instead, so an earlier good report is never replaced by
@@ -50,7 +55,7 @@ def write_report(result, out_root: Path) -> Path:
         save_result(result, tmp)
     if result.ok:
         shutil.rmtree(failed, ignore_errors=True)
-    return target
+    return target, data
 
 
 
