@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 
@@ -82,4 +82,3 @@ class FEVerification:
     tolerance_per_s: float
     messages: tuple[str, ...] = ()
     time_s: float = 0.0
-    extra: dict[str, Any] = field(default_factory=dict)
