@@ -58,11 +58,11 @@ certificates:
   parameter: ky_drift
   range: [0.7, 1.3]
 # Periodic drift r(t) = 1 + a sin(2 pi f t) (the seed's "constant sinusoidal oscillation") is
-# decided by Floquet multipliers: a map over amplitude and frequency for the optimised TMD (the
+# decided by Floquet multipliers: a map over amplitude and frequency for the min_max_growth TMD (the
 # time-domain section adds the exponent at a = 0.3, f = 1 Hz for every design).
 floquet:
-  - name: optimised_periodic_drift
-    design: optimised
+  - name: periodic_drift
+    design: min_max_growth
     parameter: ky_N_per_m
     kind: factor
     amplitudes: {range: [0.0, 0.3], points: 7}

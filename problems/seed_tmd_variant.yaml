@@ -79,13 +79,13 @@ certificates:
   range: [0.7, 1.3]
 time_domain:
   designs:
-    - name: seed_tmd
+    - name: reference_tmd
       tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
   runs:
     - {name: constant_sinusoidal, duration_s: 4.0, initial_displacement_m: {y: 0.001},
-       variations: [{parameter: ky_N_per_m, preset: constant_sinusoidal}], designs: [no_tmd, seed_tmd, optimised]}
+       variations: [{parameter: ky_N_per_m, preset: constant_sinusoidal}], designs: [no_tmd, reference_tmd, min_max_growth]}
     - {name: progressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
-       variations: [{parameter: ky_N_per_m, preset: progressive}], designs: [no_tmd, seed_tmd, optimised]}
+       variations: [{parameter: ky_N_per_m, preset: progressive}], designs: [no_tmd, reference_tmd, min_max_growth]}
     - {name: progressive_regressive, duration_s: 4.0, initial_displacement_m: {y: 0.001},
-       variations: [{parameter: ky_N_per_m, preset: progressive_regressive}], designs: [no_tmd, seed_tmd, optimised]}
+       variations: [{parameter: ky_N_per_m, preset: progressive_regressive}], designs: [no_tmd, reference_tmd, min_max_growth]}
 # Probability of instability under scatter (issue 11): drift, friction and TMD tolerances.

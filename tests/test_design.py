@@ -224,7 +224,7 @@ def test_min_max_beats_grid_and_matches_de(high):
     assert r.worst_case_growth_rate <= de.worst_case_growth_rate + 1e-3
     # the bare host is unstable (101.9 1/s at r ~ 0.71 by LAPACK) and the seed TMD does not fix it
     assert r.baseline("no_tmd").worst_case_growth_rate > 100.0
-    assert r.baseline("seed_tmd").worst_case_growth_rate > 0.0
+    assert r.baseline("reference_tmd").worst_case_growth_rate > 0.0
 
 
 def test_min_mass_feasible_and_locally_minimal(low):

@@ -118,12 +118,15 @@ def test_model_family_is_a_field_and_fixes_the_drift_target():
 
 
 def test_design_catalogue_knows_declared_names_and_suggests_near_misses():
-    cat = DesignCatalogue(("no_tmd", "optimised", "seed_tmd"))
-    cat = cat.with_designs([Design("seed_tmd", (TMD("t", "y", 0.1, 3.0, 0.2, 1.0, 1.0),))])
-    assert list(cat) == ["no_tmd", "seed_tmd"] and cat.get("no_tmd").tmds == ()
-    with pytest.raises(KeyError, match="declared but was not produced"):
+    cat = DesignCatalogue(("no_tmd", "min_max_growth", "reference_tmd"),
+                          aliases={"optimised": "min_max_growth", "seed_tmd": "reference_tmd"})
+    cat = cat.with_designs([Design("reference_tmd", (TMD("t", "y", 0.1, 3.0, 0.2, 1.0, 1.0),))])
+    assert list(cat) == ["no_tmd", "reference_tmd"] and cat.get("no_tmd").tmds == ()
+    # an alias resolves to the design's one name (the one the results carry)
+    assert cat.get("seed_tmd").name == "reference_tmd" and cat.resolve("optimised") == "min_max_growth"
+    with pytest.raises(KeyError, match="'min_max_growth' is declared but was not produced"):
         cat.get("optimised")
-    with pytest.raises(KeyError, match="did you mean 'optimised'"):
-        cat.get("optimized")
+    with pytest.raises(KeyError, match="did you mean 'min_max_growth'"):
+        cat.get("min_max_grwth")
     with pytest.raises(KeyError, match="not declared"):
         cat.with_designs([Design("other")])

@@ -107,8 +107,8 @@ def test_matrix_host_design_runs_end_to_end(tmp_path):
     assert main([str(p), "--out", str(tmp_path / "r"), "--quiet"]) == 0
     s = json.loads((tmp_path / "r" / "chain" / "summary.json").read_text())
     assert s["design"]["verified"] and s["design"]["worst_case_at"].keys() == {"ky_drift"}
-    assert s["design"]["equal_mass_comparison"]["seed_tmd_worst_case_growth_rate_per_s"] is not None
-    assert set(s["time_domain"]["runs"]["progressive"]) == {"no_tmd", "optimised", "seed_tmd"}
+    assert s["design"]["equal_mass_comparison"]["reference_tmd_worst_case_growth_rate_per_s"] is not None
+    assert set(s["time_domain"]["runs"]["progressive"]) == {"no_tmd", "min_max_growth", "reference_tmd"}
 
 
 def test_matrix_host_defaults_of_the_friction_oscillator_are_input_errors(tmp_path, capsys):
@@ -118,3 +118,38 @@ def test_matrix_host_defaults_of_the_friction_oscillator_are_input_errors(tmp_pa
     err = capsys.readouterr().err
     assert f"{p}:2: design.reference_frequency_hz: required for a matrix model" in err
     assert f"{p}:3: design.tmds[0].dof: required for a matrix model" in err
+
+
+ALIASES = textwrap.dedent("""\
+    name: aliases
+    model:
+      family: friction_2dof
+      parameters: {m_kg: 1.0, kx_N_per_m: 11.0, ky_N_per_m: 20.0, kc_N_per_m: 10.0, mu: 0.37,
+                   dx_N_s_per_m: 0.05, dy_N_s_per_m: 0.05}
+    design:
+      reference_frequency_hz: 0.75
+      tmds: [{name: tmd1, dof: y}]
+      uncertain: [{parameter: ky_drift, range: [0.95, 1.05], samples: 5}]
+      baselines: {enabled: false}
+    floquet:
+      - {name: periodic, design: optimised, parameter: ky_N_per_m, kind: factor,
+         point: {amplitude: 0.05, frequency_hz: 1.0}}
+    time_domain:
+      runs:
+        - {name: step, duration_s: 1.0, initial_displacement_m: {y: 0.001}, designs: [no_tmd, optimised, seed_tmd]}
+    """)
+
+
+def test_a_design_has_one_name_everywhere_and_old_names_are_aliases(tmp_path):
+    # `optimised` (the primary design) and `seed_tmd` are accepted in the problem file, and every
+    # output names the design by its one name: the objective and reference_tmd.
+    p = tmp_path / "aliases.yaml"
+    p.write_text(ALIASES)
+    assert main([str(p), "--out", str(tmp_path / "r"), "--quiet"]) == 0
+    folder = tmp_path / "r" / "aliases"
+    s = json.loads((folder / "summary.json").read_text())
+    assert set(s["time_domain"]["runs"]["step"]) == {"no_tmd", "min_max_growth", "reference_tmd"}
+    assert s["floquet"][0]["design"] == "min_max_growth"
+    assert sorted(f.stem for f in (folder / "designs").iterdir()) == ["min_max_growth", "no_tmd", "reference_tmd"]
+    text = (folder / "report.md").read_text() + (folder / "summary.json").read_text()
+    assert "optimised" not in text and "seed_tmd" not in text

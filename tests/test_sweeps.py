@@ -105,3 +105,28 @@ def test_sweep_and_map_results_pickle_and_render(seed_space, tmp_path):
     s = json.loads(json.dumps(render.summary(r), allow_nan=False))
     assert s["critical_values"] == pytest.approx([0.362], rel=1e-9)  # 181/500, the discriminant root
     assert map2d.summary(m)["stable_fraction"] == m.stable_fraction
+
+
+def test_the_mode_that_turns_unstable_is_reported_at_its_coalescence_frequency(seed_space):
+    # At the undamped coalescence det(K - w^2 M) has a double root: w^2 = (K11 + K22) / (2 m)
+    # = (16 + 25) / 2 = 20.5 rad^2/s^2 (friction only changes K12), so f = sqrt(20.5) / (2 pi) Hz.
+    # The eigenvalue there is defective, so its frequency is good to about sqrt(eps) only.
+    r = sweep(seed_space, parameter="mu", range=(0.0, 0.6))
+    assert r.main.critical_frequencies_hz == pytest.approx([np.sqrt(20.5) / (2 * np.pi)], rel=1e-6)
+    s = render.summary(r)
+    assert s["critical_frequencies_hz"] == list(r.main.critical_frequencies_hz)
+
+
+def test_the_coalescence_text_states_its_threshold_and_closest_approach(seed_space):
+    # Below mu_crit the two frequencies approach but stay apart: w^2 = 20.5 -+ sqrt(4.5^2 + 5 (5 - 25 mu))
+    # at mu = 0.3 gives a gap well above the 1.5e-5 x spectral-radius threshold (about 8e-5 rad/s).
+    r = sweep(seed_space, parameter="mu", range=(0.0, 0.3))
+    co = r.main.coalescence
+    assert co["merge"] == [] and co["split"] == []
+    w2 = 20.5 + np.array([-1, 1]) * np.sqrt(4.5 ** 2 + 5 * (5 - 25 * 0.3))
+    assert co["closest_gap_rad_per_s"] == pytest.approx(np.diff(np.sqrt(w2))[0], rel=1e-9)
+    # the threshold scales with the spectral radius over the sweep: the upper frequency at mu = 0
+    radius = np.sqrt(20.5 + np.sqrt(4.5 ** 2 + 25))
+    assert co["gap_tolerance_rad_per_s"] == pytest.approx(1e3 * np.sqrt(np.finfo(float).eps) * radius, rel=1e-9)
+    text = render._coalescence_text(co, "mu")
+    assert "never come within" in text and f"{co['closest_gap_rad_per_s']:.4g} rad/s at mu = 0.3" in text

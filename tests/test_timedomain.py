@@ -220,14 +220,14 @@ def test_ky_drift_on_a_matrix_model_scales_the_stiffness():
 
 @pytest.fixture(scope="module")
 def robustness():
-    """The seed robustness study on the seed base model at mu = 0.4 (unstable without drift, ~0.7 Hz)."""
+    """The drift scenarios on the seed base model at mu = 0.4 (unstable without drift, ~0.7 Hz)."""
     from tmd_design.core import Design
     from tmd_design.progress import RunOptions
-    from tmd_design.timedomain import seed_robustness_study, seed_tmd_design
+    from tmd_design.timedomain import drift_scenarios_study, reference_tmd_design
 
     host = friction_oscillator({"mu": 0.4})
-    designs = [Design("no_tmd"), seed_tmd_design(host, frequency_hz=0.7)]
-    return seed_robustness_study(host, designs, "ky_drift", RunOptions(quiet=True))
+    designs = [Design("no_tmd"), reference_tmd_design(host, frequency_hz=0.7)]
+    return drift_scenarios_study(host, designs, "ky_drift", RunOptions(quiet=True))
 
 
 def test_results_pickle(robustness):
@@ -238,8 +238,8 @@ def test_results_pickle(robustness):
     for r, s in zip(robustness.runs, back.runs):
         assert np.array_equal(r.trajectory.q, s.trajectory.q)
         assert r.envelope.growth_rate_per_s == s.envelope.growth_rate_per_s or math.isnan(r.envelope.growth_rate_per_s)
-    assert [d for d, _ in back.floquet] == ["no_tmd", "seed_tmd"]
-    assert back.floquet_of("seed_tmd").exponent_per_s == robustness.floquet_of("seed_tmd").exponent_per_s
+    assert [d for d, _ in back.floquet] == ["no_tmd", "reference_tmd"]
+    assert back.floquet_of("reference_tmd").exponent_per_s == robustness.floquet_of("reference_tmd").exponent_per_s
     assert render.summary(back) == render.summary(robustness)
 
 
@@ -248,15 +248,15 @@ def test_robustness_study_summary_and_findings(robustness):
     json.dumps(s, allow_nan=False)
     assert set(s["runs"]) == {"constant_sinusoidal", "progressive", "progressive_regressive"}
     for sc in s["runs"].values():
-        assert set(sc) == {"no_tmd", "seed_tmd"} and all(isinstance(r["diverged"], bool) for r in sc.values())
-    for d in ("no_tmd", "seed_tmd"):
+        assert set(sc) == {"no_tmd", "reference_tmd"} and all(isinstance(r["diverged"], bool) for r in sc.values())
+    for d in ("no_tmd", "reference_tmd"):
         fl = s[f"floquet_{d}"]
         assert fl["parameter"] == "ky_N_per_m" and fl["kind"] == "factor"
     nominal = dict(robustness.nominal_abscissa_per_s)
     assert nominal["no_tmd"] == pytest.approx(spectral_abscissa(_A(friction_oscillator({"mu": 0.4}))))
     found = s["findings"]
     assert len(found) == 6 + sum(v > 0 for v in nominal.values()) + 2
-    assert found[-1].startswith("seed_tmd, constant sinusoidal r = 1 + 0.3 sin(2 pi t): Floquet exponent")
+    assert found[-1].startswith("reference_tmd, constant sinusoidal r = 1 + 0.3 sin(2 pi t): Floquet exponent")
     assert "unstable already at the nominal stiffness" in found[6]
 
 

@@ -134,7 +134,7 @@ def test_spec_accepts_presets_and_expressions():
         _run(variations=[{"parameter": "ky_N_per_m", "expression": "open('x')"}]),
         _run(initial_displacement_m={"x": 0.0}),
         _run(divergence_factor=1.0),
-        _run(model="geometric_nonlinear", designs=["no_tmd", "seed_tmd"]),
+        _run(model="geometric_nonlinear", designs=["no_tmd", "reference_tmd"]),
         _run(unknown_key=1),
         {"runs": [{"name": "a", "duration_s": 1}, {"name": "a", "duration_s": 2}]},
         {"designs": [{"name": "no_tmd"}], "runs": []},

@@ -23,7 +23,7 @@ from .core import Design, DesignCatalogue
 from .models import SymbolicModel
 from .parameters import ParameterSpace
 from .progress import RunOptions
-from .spec.problem import Problem, declared_designs
+from .spec.problem import Problem, declared_designs, design_aliases
 from .stability import modes
 
 MODEL_TMDS = "model_tmds"
@@ -65,7 +65,7 @@ class Context:
     @classmethod
     def initial(cls, problem: Problem, source: str, host: SymbolicModel, options: RunOptions = RunOptions(),
                 executor: Any = None, fe: Any = None) -> Context:
-        catalogue = DesignCatalogue(declared_designs(problem))
+        catalogue = DesignCatalogue(declared_designs(problem), aliases=design_aliases(problem))
         ctx = cls(problem, source, host, catalogue, {}, options, executor, fe)
         return ctx.with_host(host)
 

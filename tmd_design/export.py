@@ -1,6 +1,6 @@
 """The designed system out of tmd_design: M, D, K of the host with a design's TMDs, and its state space.
 
->>> ss = state_space(result, "optimised")          # doctest: +SKIP
+>>> ss = state_space(result, "min_max_growth")          # doctest: +SKIP
 >>> ss.to_control()                                 # python-control StateSpace, if installed
 >>> ss.to_scipy()                                   # scipy.signal.StateSpace
 
@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from .core.tmd import stamp_tmd
+from .spec.problem import design_aliases
 
 
 @dataclass(frozen=True)
@@ -56,7 +57,9 @@ class StateSpace:
 
 
 def second_order(result, design: str = "no_tmd") -> SecondOrder:
-    """The host of a :class:`~tmd_design.pipeline.ProblemResult` with the TMDs of ``design``."""
+    """The host of a :class:`~tmd_design.pipeline.ProblemResult` with the TMDs of ``design`` (a design
+    name or an alias such as ``optimised``)."""
+    design = design_aliases(result.problem).get(design, design) if design not in result.designs else design
     if design not in result.designs:
         raise KeyError(f"unknown design '{design}'; this run has: {', '.join(result.designs)}")
     host = result.host if result.host is not None else result.model

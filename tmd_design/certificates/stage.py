@@ -14,8 +14,8 @@ from ..spec.problem import Problem
 from .result import CertificatesStudy
 from .study import run_certificates
 
-# The designs certified, in this order, when the catalogue has them.
-CERTIFIED = ("no_tmd", "optimised", "min_mass", "seed_tmd", "model_tmds")
+# The designs certified, in this order, when the catalogue has them (the objectives' designs between).
+CERTIFIED_BEFORE, CERTIFIED_AFTER = ("no_tmd",), ("reference_tmd", "model_tmds")
 
 
 def applies(problem: Problem) -> bool:
@@ -25,7 +25,8 @@ def applies(problem: Problem) -> bool:
 def run(spec: CertificatesSpec, ctx: Context) -> CertificatesStudy:
     w = 2 * math.pi * ctx.reference_frequency_hz()
     entries = []
-    for name in (n for n in CERTIFIED if n in ctx.catalogue):
+    objectives = tuple(ctx.problem.design.objectives) if ctx.problem.design is not None else ()
+    for name in (n for n in (*CERTIFIED_BEFORE, *objectives, *CERTIFIED_AFTER) if n in ctx.catalogue):
         model = with_tmds(ctx.host, list(ctx.catalogue.get(name).tmds))
         try:
             entries.append((name, run_certificates(model, spec, None, w, ctx.options)))

@@ -4,14 +4,14 @@ Plain data and plain numpy: nothing here builds CasADi graphs or runs a solver, 
 analyses and the report can all use these types.
 """
 
-from .design import SEED_TMD_RATIOS, Design, DesignCatalogue
+from .design import REFERENCE_TMD_RATIOS, Design, DesignCatalogue
 from .drift import DRIFT, Drift
 from .tmd import RATIOS, TMD, tmd_parameter_names, tmd_ratios, tmd_si
 
 __all__ = [
     "DRIFT",
     "RATIOS",
-    "SEED_TMD_RATIOS",
+    "REFERENCE_TMD_RATIOS",
     "TMD",
     "Design",
     "DesignCatalogue",

@@ -1,10 +1,15 @@
 """A design is a named set of TMDs; the catalogue holds every design a problem's stages may name.
 
 The names a problem can use are declared by the specification (``spec.problem.declared_designs``:
-``no_tmd``, ``model_tmds``, the design section's objectives, ``optimised``, ``seed_tmd`` and the
+``no_tmd``, ``model_tmds``, the design section's objectives, ``reference_tmd`` and the
 time-domain section's own). The pipeline creates the catalogue from that declaration and each stage
 adds the designs it produces, so the names checked at validation time and the names the stages
 look up are the same list.
+
+A design has one name everywhere (report, summary.json, figures, CSV): the primary design is called
+by its objective (``min_max_growth``). ``optimised`` (the first objective's design) and ``seed_tmd``
+(the name of ``reference_tmd`` before summary schema 3) are accepted as aliases where a problem file
+names a design; they resolve to the one real name.
 """
 
 from __future__ import annotations
@@ -16,10 +21,13 @@ from dataclasses import dataclass, field
 from .tmd import TMD
 
 NO_TMD = "no_tmd"
+REFERENCE_TMD = "reference_tmd"
+# Names a problem file may use for a design; resolved to the design's one name.
+LEGACY_ALIASES = {"seed_tmd": REFERENCE_TMD}
 
-# The seed study's recommended TMD (baseline ``seed_tmd``): 5 % mass ratio, tuned to the reference
+# The seed study's recommended TMD (baseline ``reference_tmd``): 5 % mass ratio, tuned to the reference
 # frequency (tuning ratio 1), 10 % damping ratio.
-SEED_TMD_RATIOS = (0.05, 1.0, 0.10)
+REFERENCE_TMD_RATIOS = (0.05, 1.0, 0.10)
 
 
 @dataclass(frozen=True)
@@ -61,6 +69,7 @@ class DesignCatalogue:
 
     declared: tuple[str, ...] = (NO_TMD,)
     designs: Mapping[str, Design] = field(default_factory=dict)
+    aliases: Mapping[str, str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "declared", tuple(dict.fromkeys((NO_TMD,) + tuple(self.declared))))
@@ -75,7 +84,11 @@ class DesignCatalogue:
         new = dict(self.designs)
         for d in designs:
             new[d.name] = d
-        return DesignCatalogue(self.declared, new)
+        return DesignCatalogue(self.declared, new, self.aliases)
+
+    def resolve(self, name: str) -> str:
+        """The one name of the design ``name`` refers to (itself unless an alias)."""
+        return self.aliases.get(name, name) if name not in self.declared else name
 
     def __contains__(self, name: object) -> bool:
         return name in self.designs
@@ -87,7 +100,8 @@ class DesignCatalogue:
         return tuple(self)
 
     def get(self, name: str) -> Design:
-        """The design ``name``; KeyError naming the known designs (and a near miss) otherwise."""
+        """The design ``name`` (or an alias of it); KeyError naming the known designs (and a near miss)."""
+        name = self.resolve(name)
         if name in self.designs:
             return self.designs[name]
         if name in self.declared:

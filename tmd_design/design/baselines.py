@@ -1,7 +1,7 @@
 """Reference designs, each verified exactly like the optimum (same scenarios, same dense grid).
 
 * ``no_tmd``: the bare host.
-* ``seed_tmd``: the seed study's recommendation, 5 % mass, 10 % damping, tuned to omega_ref.
+* ``reference_tmd``: the seed study's recommendation, 5 % mass, 10 % damping, tuned to omega_ref.
 * ``den_hartog``: classical tuning at the optimum's mass ratio mu_m: tuning 1 / (1 + mu_m),
   damping sqrt(3 mu_m / (8 (1 + mu_m)^3)) (Den Hartog, Mechanical Vibrations, 1956).
 * ``grid``: brute force over the design box (the seed's method), ``resolution`` points per free
@@ -19,7 +19,7 @@ from dataclasses import replace
 import numpy as np
 from scipy.optimize import differential_evolution
 
-from ..core import SEED_TMD_RATIOS
+from ..core import REFERENCE_TMD_RATIOS
 from ..models import SymbolicModel
 from .result import BaselineResult
 from .scenarios import ScenarioSet, UncertainAxis, scenario_product, tolerance_corners
@@ -77,9 +77,9 @@ def fixed_tmd(
     return _from_verification(name, ev, np.asarray(x, float), scen, axes, corners, counts, t0, settings or {})
 
 
-def seed_tmd(host, space, axes, tolerances, counts) -> BaselineResult:
-    return fixed_tmd("seed_tmd", host, space, SEED_TMD_RATIOS, axes, tolerances, counts,
-                     dict(zip(("mass_ratio", "tuning_ratio", "damping_ratio"), SEED_TMD_RATIOS)))
+def reference_tmd(host, space, axes, tolerances, counts) -> BaselineResult:
+    return fixed_tmd("reference_tmd", host, space, REFERENCE_TMD_RATIOS, axes, tolerances, counts,
+                     dict(zip(("mass_ratio", "tuning_ratio", "damping_ratio"), REFERENCE_TMD_RATIOS)))
 
 
 def den_hartog_ratios(mass_ratio: float) -> tuple[float, float, float]:

@@ -23,7 +23,7 @@ def applies(problem: Problem) -> bool:
 
 def disagreements(entries: tuple[BranchEntry, ...], selected: int) -> tuple[str, ...]:
     """Where a branch's recommendation differs from the selected branch's (TMD ratios beyond
-    :data:`DISAGREEMENT`, the seed TMD's verdict, the existence of a robustly stable design)."""
+    :data:`DISAGREEMENT`, the reference TMD's verdict, the existence of a robustly stable design)."""
     out = []
     ref = next(e for e in entries if e.index == selected)
     for e in entries:
@@ -35,10 +35,10 @@ def disagreements(entries: tuple[BranchEntry, ...], selected: int) -> tuple[str,
                 if abs(x - y) > tol * max(abs(x), abs(y), 1e-12):
                     out.append(f"{e.label}: {a['name']}.{key} {y:.4g} vs {x:.4g} on the selected branch "
                                f"(differs by more than {100 * tol:.0f} %)")
-        sel_seed = ref.design.baseline("seed_tmd").worst_case_growth_rate if ref.design.baselines else None
-        oth_seed = e.design.baseline("seed_tmd").worst_case_growth_rate if e.design.baselines else None
+        sel_seed = ref.design.baseline("reference_tmd").worst_case_growth_rate if ref.design.baselines else None
+        oth_seed = e.design.baseline("reference_tmd").worst_case_growth_rate if e.design.baselines else None
         if sel_seed is not None and oth_seed is not None and (sel_seed < 0) != (oth_seed < 0):
-            out.append(f"{e.label}: the seed's TMD is {'stable' if oth_seed < 0 else 'unstable'} here "
+            out.append(f"{e.label}: the reference TMD is {'stable' if oth_seed < 0 else 'unstable'} here "
                        f"({oth_seed:+.4g} 1/s) but {'stable' if sel_seed < 0 else 'unstable'} on the selected "
                        f"branch ({sel_seed:+.4g} 1/s)")
         if e.design.worst_case_growth_rate >= 0 > ref.design.worst_case_growth_rate:
@@ -67,7 +67,7 @@ def run(spec: DesignSpec, ctx: Context) -> BranchesStudy | None:
             res = design_tmd(host, spec, ctx.options)
         cert = None
         if ctx.problem.certificates is not None and ctx.problem.certificates.enabled:
-            cert = frozen_certificate(ctx.problem.certificates, host, Design("optimised", res.tmds),
+            cert = frozen_certificate(ctx.problem.certificates, host, Design(res.objective, res.tmds),
                                       ctx.reference_frequency_hz(), ctx.options)
         entries.append(BranchEntry(k, label, dict(sol.parameters), side, res, cert))
     return BranchesStudy(tuple(entries), cal.selected, disagreements(tuple(entries), cal.selected))

@@ -7,7 +7,7 @@ everything else the run saw, each verified the same way:
 * the best point of the box screening (a space-filling set over the design box, screened by
   batched LAPACK, see :func:`~.starts.screen_box`), found by branch and bound on the screening's
   lower bounds and then checked on the scenarios and the dense grid;
-* every baseline that ran (grid, differential evolution, the seed's TMD, Den Hartog);
+* every baseline that ran (grid, differential evolution, the reference TMD, Den Hartog);
 * the multi-start: how many starts ended at the reported design.
 
 With ``search: global`` (default) a design that a screened point or a baseline beats by more

@@ -134,16 +134,16 @@ class DesignResult:
 
 @dataclass(frozen=True)
 class DesignStudy:
-    """Every objective's verified design; the first listed is the primary one (``optimised``).
+    """Every objective's verified design; the first listed is the primary one.
 
     ``equal_mass`` is the min-max design at the fixed mass ratio of ``equal_mass_comparison`` and
-    ``equal_mass_seed`` the seed TMD's baseline under the same verification (or None).
+    ``equal_mass_reference`` the reference TMD's baseline under the same verification (or None).
     """
 
     kind: ClassVar[str] = "design"
     results: tuple[DesignResult, ...]
     equal_mass: DesignResult | None = None
-    equal_mass_seed: BaselineResult | None = None
+    equal_mass_reference: BaselineResult | None = None
 
     @property
     def primary(self) -> DesignResult:

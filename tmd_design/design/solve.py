@@ -171,7 +171,7 @@ def _with_optimality(s: Setup, r: DesignResult, screening, screened, baselines) 
 def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: RunOptions,
                   cache: dict | None = None) -> tuple[BaselineResult, ...]:
     """All baselines of the spec, verified like the optimum. ``cache`` (one design call's dict)
-    shares what does not depend on the objective (no TMD, the seed's TMD, the grid's evaluation)."""
+    shares what does not depend on the objective (no TMD, the reference TMD, the grid's evaluation)."""
     spec, out = s.spec, []
     if not spec.baselines.enabled:
         return ()
@@ -183,9 +183,9 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
             cache[key] = make()
         return cache[key]
 
-    status("  baselines: no TMD, seed TMD, Den Hartog", options)
+    status("  baselines: no TMD, reference TMD, Den Hartog", options)
     out.append(shared("no_tmd", lambda: bl.no_tmd(s.host, s.scenarios, s.axes, s.counts)))
-    out.append(shared("seed_tmd", lambda: bl.seed_tmd(s.host, s.space, s.axes, tol, s.counts)))
+    out.append(shared("reference_tmd", lambda: bl.reference_tmd(s.host, s.space, s.axes, tol, s.counts)))
     out.append(bl.den_hartog(s.host, s.space, optimum_mass_ratio, s.axes, tol, s.counts))
     margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
     status(f"  baseline: grid {spec.baselines.grid_resolution} per variable", options)

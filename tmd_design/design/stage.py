@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from ..context import Context, Outcome
-from ..core import SEED_TMD_RATIOS, TMD, Design
+from ..core import REFERENCE_TMD_RATIOS, TMD, Design
 from ..models import host_mass
 from ..progress import status
 from ..spec.design import DesignSpec
@@ -21,13 +21,13 @@ def run(spec: DesignSpec, ctx: Context) -> DesignStudy:
         fixed = spec.model_copy(update={
             "objective": "min_max_growth",
             "tmds": tuple(t.model_copy(update={"mass_ratio": spec.equal_mass_comparison}) for t in spec.tmds),
-            # the comparison needs the seed TMD's baseline, whatever the design's own baselines
+            # the comparison needs the reference TMD's baseline, whatever the design's own baselines
             "baselines": spec.baselines.model_copy(update={"enabled": True, "grid_resolution": 2,
                                                            "differential_evolution": False}),
         })
         status(f"  equal-mass comparison at mass ratio {spec.equal_mass_comparison:g}", ctx.options)
         eq = design_tmd(ctx.host, fixed, ctx.options, "min_max_growth", with_baselines=True)
-        return DesignStudy(results, eq, eq.baseline("seed_tmd"))
+        return DesignStudy(results, eq, eq.baseline("reference_tmd"))
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"design: {exc.args[0] if exc.args else exc}") from None
 
@@ -49,18 +49,17 @@ def outcome(section: DesignStudy) -> Outcome:
     return Outcome(tuple(messages), failed=bool(messages))
 
 
-def seed_tmd(spec: DesignSpec, host) -> Design:
+def reference_tmd(spec: DesignSpec, host) -> Design:
     """The seed study's TMD (5 % mass, tuning ratio 1, 10 % damping) on the design's first TMD slot."""
     t = spec.tmds[0]
-    tmd = TMD.from_ratios(t.name, t.dof, *SEED_TMD_RATIOS, host_mass(host, t.dof), spec.reference_frequency_hz)
-    return Design("seed_tmd", (tmd,))
+    tmd = TMD.from_ratios(t.name, t.dof, *REFERENCE_TMD_RATIOS, host_mass(host, t.dof), spec.reference_frequency_hz)
+    return Design("reference_tmd", (tmd,))
 
 
 def designs_of(section: DesignStudy, spec: DesignSpec, host) -> list[Design]:
-    """``optimised`` (the first objective), one design per objective and ``seed_tmd``."""
-    out = [Design("optimised", section.primary.tmds)]
-    out += [Design(r.objective, r.tmds) for r in section.results]
-    return out + [seed_tmd(spec, host)]
+    """One design per objective (the first is the primary design) and ``reference_tmd``."""
+    out = [Design(r.objective, r.tmds) for r in section.results]
+    return out + [reference_tmd(spec, host)]
 
 
 def advance(ctx: Context, section: DesignStudy) -> Context:

@@ -142,8 +142,8 @@ def run_verification(spec, ctx: Context) -> FEVerification:
     scale = float(worst.get("stiffness_scale", 1.0))
     tol = max(1e-3, 1e-6 * 2 * np.pi * fe.target.frequency_hz)
     names, seen = [], {}
-    for n in ctx.catalogue:  # each distinct design once ("optimised" is the first objective's design)
-        if n in ("no_tmd", "seed_tmd", "model_tmds"):
+    for n in ctx.catalogue:  # each distinct design once (objectives may agree)
+        if n in ("no_tmd", "reference_tmd", "model_tmds"):
             continue
         key = tuple((t.dof, round(t.m_kg, 15), round(t.k_N_per_m, 9), round(t.d_N_s_per_m, 12)) for t in ctx.catalogue.get(n).tmds)
         if key not in seen:

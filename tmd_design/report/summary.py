@@ -16,7 +16,7 @@ from . import render
 from .provenance import git_revision, versions
 from .verdict import verdict
 
-SCHEMA_VERSION = 2
+SCHEMA_VERSION = 3
 
 
 def model_summary(model) -> dict:

@@ -12,7 +12,7 @@ def verdict(summary: dict) -> dict | None:
     d = summary.get("design")
     if not d:
         return None
-    cert = (summary.get("certificates") or {}).get("optimised")
+    cert = (summary.get("certificates") or {}).get(d["objective"])
     frozen = (cert or {}).get("frozen_time") or {}
     arb = (cert or {}).get("arbitrary_variation") or {}
     robust = bool(d["verified"] and d["feasible"] and d["worst_case_growth_rate_per_s"] < 0
@@ -24,6 +24,8 @@ def verdict(summary: dict) -> dict | None:
         "worst_case_at": d["worst_case_at"],
         "verified": d["verified"],
         "solver_status": d["solver_status"],
+        # the seed study's words belong only to reports of the seed's own model family
+        "seed_model": ((summary.get("input") or {}).get("model") or {}).get("family") == "friction_2dof",
         "tmds": [{k: v[k] for k in ("name", "dof", "mass_ratio", "tuning_ratio", "damping_ratio", "m_kg",
                                     "k_N_per_m", "d_N_s_per_m", "frequency_hz")} for v in d["variables"]],
         "certified_decay_rate_per_s": frozen.get("decay_rate_per_s") if frozen.get("certified") else None,
@@ -113,7 +115,7 @@ def verdict_markdown(v: dict) -> str:
     if v["baselines"]:
         lines += ["", "Worst-case growth rate of the baselines under the same drift and verification [1/s]: "
                   + "; ".join(f"{k} {val:+.4g}" for k, val in v["baselines"].items()) + "."]
-        seed, bare = v["baselines"].get("seed_tmd"), v["baselines"].get("no_tmd")
+        seed, bare = v["baselines"].get("reference_tmd"), v["baselines"].get("no_tmd")
         if seed is not None:
             if seed < 0:
                 verdict_seed = "keeps every drift scenario stable"
@@ -122,7 +124,9 @@ def verdict_markdown(v: dict) -> str:
             else:
                 verdict_seed = "does not stabilise this model over the drift range"
             lines.append("")
-            lines.append(f"The seed's recommended TMD (5 % mass, 10 % damping, tuning ratio 1) {verdict_seed}: "
+            origin = "the seed study's recommendation; " if v.get("seed_model") else ""
+            lines.append(f"The reference TMD `reference_tmd` ({origin}5 % mass ratio, tuning ratio 1, 10 % damping) "
+                         f"{verdict_seed}: "
                          f"worst case {seed:+.4g} 1/s against {_f(bare, '+.4g')} 1/s without a TMD.")
     for k, o in v["other_objectives"].items():
         lines.append("")

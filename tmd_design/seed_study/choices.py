@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from ..core import SEED_TMD_RATIOS
+from ..core import REFERENCE_TMD_RATIOS
 from .context import BASE, ClaimContext
 from .hosts import LoadedHost
 
@@ -40,7 +40,7 @@ def modelling_choices(ctx: ClaimContext) -> tuple[str, ...]:
     damping = (f"{100 * zeta:g} % modal damping on both DOFs at {f:g} Hz (d = 2 * {zeta:g} * m * 2 pi {f:g} = "
                f"{main['dy_N_s_per_m']:.2f} N s/m)" if zeta is not None
                else f"structural damping d = {main['dy_N_s_per_m']:.2f} N s/m")
-    mass, _, zt = SEED_TMD_RATIOS
+    mass, _, zt = REFERENCE_TMD_RATIOS
     return (
         f"{ctx.main_name} ({ctx.main_host.path.name}): its model section's shape with the free parameters of "
         f"its calibration section, calibrated (IPOPT, tmd_design.calibration) to {s:g} + i 2 pi {f:g} with {damping}; "

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from ..core import SEED_TMD_RATIOS
+from ..core import REFERENCE_TMD_RATIOS
 from ..report.render.time_domain import headline
 from .context import ClaimContext
 from .mechanics import divergence_time_at_constant_rate, nominal_eigenvalue, stable_from
@@ -15,7 +15,7 @@ from .result import Claim
 from .words import intervals as _intervals
 from .words import pct as _pct
 
-SEED_MASS_RATIO, _, SEED_DAMPING_RATIO = SEED_TMD_RATIOS
+SEED_MASS_RATIO, _, SEED_DAMPING_RATIO = REFERENCE_TMD_RATIOS
 
 
 def tuned(ctx: ClaimContext, on_y: bool = False) -> str:
@@ -140,7 +140,7 @@ def claim_constant_sinusoidal(ctx: ClaimContext) -> tuple[Claim, ...]:
     out = []
     for k in ctx.tmd_hosts:
         f0, f1 = ctx.drift_floquet(k, False), ctx.drift_floquet(k, True)
-        run = ctx.robustness(k).run("constant_sinusoidal", "seed_tmd")
+        run = ctx.robustness(k).run("constant_sinusoidal", "reference_tmd")
         td = headline(run)
         ok = f1.stable and not run.diverged
         out.append(Claim("Constant sinusoidal oscillation", "r = 1 + 0.3 sin(2 pi t): no vibration growth with the "
@@ -174,7 +174,7 @@ def claim_progressive_no_tmd(ctx: ClaimContext) -> tuple[Claim, ...]:
 def claim_progressive_tmd(ctx: ClaimContext) -> tuple[Claim, ...]:
     out = []
     for k in ctx.tmd_hosts:
-        r = ctx.robustness(k).run("progressive", "seed_tmd")
+        r = ctx.robustness(k).run("progressive", "reference_tmd")
         out.append(Claim("Progressive Oscillation", "with TMD: withstands the whole 4 s test (drift to +-30 %)",
                          "withstands", headline(r), "yes" if not r.diverged else "no", k, ""))
     return tuple(out)
@@ -196,7 +196,7 @@ def claim_prog_reg_no_tmd(ctx: ClaimContext) -> tuple[Claim, ...]:
 def claim_prog_reg_tmd(ctx: ClaimContext) -> tuple[Claim, ...]:
     out = []
     for k in ctx.tmd_hosts:
-        r = ctx.robustness(k).run("progressive_regressive", "seed_tmd")
+        r = ctx.robustness(k).run("progressive_regressive", "reference_tmd")
         out.append(Claim("Progressive-Regressive Oscillation", "with TMD: zero response through the whole excursion "
                          "(peak k_y/k_x 1.3)", "zero response", headline(r)
                          + f", final/initial {r.amplitude_ratio[-1]:.2g}", "yes" if not r.diverged else "no",
@@ -225,7 +225,7 @@ def claim_conclusion_robust(ctx: ClaimContext) -> tuple[Claim, ...]:
     for k in ctx.tmd_hosts:
         r = ctx.drift_sweep(k, True)
         fl = ctx.drift_floquet(k, True)
-        runs = [ctx.robustness(k).run(s, "seed_tmd") for s in ("constant_sinusoidal", "progressive",
+        runs = [ctx.robustness(k).run(s, "reference_tmd") for s in ("constant_sinusoidal", "progressive",
                                                                "progressive_regressive")]
         td_ok = not any(x.diverged for x in runs)
         static_ok = not r.unstable_intervals

@@ -40,8 +40,8 @@ from ..timedomain import (
     RunResult,
     TimeDomainStudy,
     run_designs,
-    seed_robustness_scenarios,
-    seed_tmd_design,
+    drift_scenarios,
+    reference_tmd_design,
 )
 from . import runs
 from .hosts import LoadedHost, calibrated, load_host
@@ -51,9 +51,9 @@ BASE = "seed_base"
 SEED_MARKER = ("seed 5 %/10 %", 0.05, 0.10)
 
 
-def seed_tmd_space(host: SymbolicModel, frequency_hz: float) -> ParameterSpace:
+def reference_tmd_space(host: SymbolicModel, frequency_hz: float) -> ParameterSpace:
     """Host plus the seed's 5 %/10 % TMD on y tuned to ``frequency_hz``; virtual ratio names resolvable."""
-    return ParameterSpace.attach(host, seed_tmd_design(host, frequency_hz).tmds)
+    return ParameterSpace.attach(host, reference_tmd_design(host, frequency_hz).tmds)
 
 
 def host_space(host: SymbolicModel) -> ParameterSpace:
@@ -161,10 +161,10 @@ class ClaimContext:
 
     def seed_design(self, name: str) -> Design:
         """The seed's 5 %/10 % TMD on host ``name``, tuned to the target frequency."""
-        return seed_tmd_design(self.host(name), self.target_frequency_hz)
+        return reference_tmd_design(self.host(name), self.target_frequency_hz)
 
     def tmd_space(self, host: SymbolicModel) -> ParameterSpace:
-        return seed_tmd_space(host, self.target_frequency_hz)
+        return reference_tmd_space(host, self.target_frequency_hz)
 
     # ---- base model ---------------------------------------------------------------------------
     @cached_property
@@ -251,7 +251,7 @@ class ClaimContext:
 
     @cached_property
     def _robustness(self) -> dict[str, TimeDomainStudy]:
-        return {k: run_designs(self.host(k), [Design(NO_TMD), self.seed_design(k)], seed_robustness_scenarios(),
+        return {k: run_designs(self.host(k), [Design(NO_TMD), self.seed_design(k)], drift_scenarios(),
                                self.options, IntegratorOptions(samples_per_period=12), name=f"robustness_{k}")
                 for k in self.tmd_hosts}
 

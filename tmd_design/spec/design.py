@@ -136,7 +136,7 @@ class DesignSpec(Strict):
     baselines: BaselinesSpec = BaselinesSpec()
     solver: SolverSpec = SolverSpec()
     # Also solve min_max_growth with every TMD's mass ratio fixed at this value (tuning and damping
-    # free), to compare with the seed's TMD at equal mass.
+    # free), to compare with the reference TMD at equal mass.
     equal_mass_comparison: Positive | None = None
     # global: a design that a screened point of the box or a baseline beats is a failure (after a
     # restart from the better point); local: the optimality record is only reported.

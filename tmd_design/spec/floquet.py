@@ -10,7 +10,7 @@ Example::
         set: {mu: 0.5}
         point: {amplitude: 5.0, frequency_hz: 1.0}
       - name: drift_map
-        design: seed_tmd
+        design: reference_tmd
         amplitudes: {range: [0.0, 0.4], points: 21}
         frequencies_hz: {range: [0.2, 5.0], points: 25}
 """

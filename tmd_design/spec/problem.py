@@ -96,24 +96,33 @@ def declared_designs(problem: Problem) -> tuple[str, ...]:
     checks references against and the pipeline's catalogue is made from.
 
     ``no_tmd`` (the bare host) always; ``model_tmds`` (the model section's TMDs); with a design
-    section ``optimised`` (its first objective), one per objective and ``seed_tmd`` (the seed
-    study's 5 % / 1.0 / 10 % TMD at the design's reference frequency); the time-domain section's own.
+    section one per objective (the first is the primary design) and ``reference_tmd`` (5 % mass
+    ratio, tuning ratio 1, 10 % damping at the design's reference frequency: the seed study's
+    recommendation); the time-domain section's own.
     """
     names = ["no_tmd"]
     if problem.model.tmds:
         names.append("model_tmds")
     if problem.design is not None:
-        names += ["optimised", *problem.design.objectives, "seed_tmd"]
+        names += [*problem.design.objectives, "reference_tmd"]
     if problem.time_domain is not None:
         names += [d.name for d in problem.time_domain.designs]
     return tuple(dict.fromkeys(names))
+
+
+def design_aliases(problem: Problem) -> dict[str, str]:
+    """Other names a problem file may use for a design: ``optimised`` for the first objective's
+    design and the legacy ``seed_tmd`` for ``reference_tmd`` (with a design section)."""
+    if problem.design is None:
+        return {}
+    return {"optimised": problem.design.objectives[0], "seed_tmd": "reference_tmd"}
 
 
 def reference_errors(problem: Problem) -> list[tuple[tuple, str]]:
     """Design names used by floquet and time_domain that nothing defines (caught before running)."""
     import difflib
 
-    known = declared_designs(problem)
+    known = declared_designs(problem) + tuple(design_aliases(problem))
     uses = [(("floquet", i, "design"), f.design) for i, f in enumerate(problem.floquet)]
     if problem.time_domain is not None:
         uses += [(("time_domain", "runs", i, "designs", j), d)
@@ -133,7 +142,22 @@ def checked_problem(located: Located) -> Problem:
     errors = physics_errors(problem) + reference_errors(problem)
     if errors:
         raise ProblemError("\n".join(f"{located.where(p)}: {dotted(p)}: {m}" for p, m in errors))
-    return problem
+    return with_aliases_resolved(problem)
+
+
+def with_aliases_resolved(problem: Problem) -> Problem:
+    """The problem with every design alias (``optimised``, ``seed_tmd``) replaced by the design's one
+    name, so the effective problem (summary.json ``input``) and every stage use that name."""
+    aliases = {k: v for k, v in design_aliases(problem).items() if k not in declared_designs(problem)}
+    if not aliases:
+        return problem
+    floquet = [f.model_copy(update={"design": aliases.get(f.design, f.design)}) for f in problem.floquet]
+    update: dict = {"floquet": floquet}
+    if problem.time_domain is not None:
+        runs = [r.model_copy(update={"designs": [aliases.get(d, d) for d in r.designs]})
+                for r in problem.time_domain.runs]
+        update["time_domain"] = problem.time_domain.model_copy(update={"runs": runs})
+    return problem.model_copy(update=update)
 
 
 def load_problem(path: Path | str) -> tuple[Problem, Located]:

@@ -4,14 +4,14 @@ Example::
 
     time_domain:
       designs:
-        - name: seed_tmd
+        - name: reference_tmd
           tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1,
                   reference_frequency_hz: 260}]
       runs:
         - name: progressive
           duration_s: 4
           variations: [{parameter: ky_N_per_m, preset: progressive}]
-          designs: [no_tmd, seed_tmd]
+          designs: [no_tmd, reference_tmd]
         - name: ky_across_boundary
           duration_s: 30
           set: {mu: 0.5}

@@ -61,9 +61,11 @@ def critical_values(
 
 def coalescence(grid: np.ndarray, frequency_gap: np.ndarray, gap_of: Callable[[float], float],
                 gap_tol: float) -> dict:
-    """Where the two closest frequencies merge and split again (gap below ``gap_tol``).
+    """Where the two closest frequencies come within ``gap_tol`` [rad/s] of each other and separate.
 
-    Returns ``merge``/``split`` parameter lists; if they never merge, the closest approach.
+    A threshold, not an exact coalescence: with damping, or on hosts with many modes, two
+    frequencies can stay close without ever meeting, so ``merge``/``split`` are where the smallest
+    gap crosses ``gap_tol``, and the closest approach (always returned) says how close they came.
     """
     merged = np.asarray(frequency_gap) < gap_tol
     merge, split = [], []
@@ -80,4 +82,5 @@ def coalescence(grid: np.ndarray, frequency_gap: np.ndarray, gap_of: Callable[[f
         "merged_at_start": bool(merged[0]),
         "closest_approach_at": float(grid[k]),
         "closest_gap_rad_per_s": float(frequency_gap[k]),
+        "gap_tolerance_rad_per_s": float(gap_tol),
     }

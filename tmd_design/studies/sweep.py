@@ -28,6 +28,14 @@ class Curve:
     coalescence: Mapping[str, object]
     closed_form: Mapping[str, object] | None
     tolerance: float
+    # the frequency [Hz] of the least stable eigenvalue at each critical value (the mode that turns)
+    critical_frequencies_hz: tuple[float, ...] = ()
+
+    @property
+    def least_stable(self) -> np.ndarray:
+        """The eigenvalue with the largest real part at every grid point (its Im >= 0)."""
+        k = np.argmax(self.eigenvalues.real, axis=1)
+        return self.eigenvalues[np.arange(len(k)), k]
 
 
 @dataclass(frozen=True)
@@ -107,12 +115,18 @@ def _curve(space: ParameterSpace, parameter: str, grid: np.ndarray, overrides: M
         e = sorted_eigenvalues(space.state_matrices({parameter: [x]}, overrides))[0]
         return float(np.min(np.diff(e.imag))) if e.shape[0] > 1 else np.inf
 
+    def frequency_hz(x: float) -> float:
+        e = sorted_eigenvalues(space.state_matrices({parameter: [x]}, overrides))[0]
+        return float(abs(e[np.argmax(e.real)].imag) / (2 * np.pi))
+
     crit, intervals = critical_values(grid, sigma, sa, tol)
     gaps = np.min(np.diff(ev.imag, axis=1), axis=1) if ev.shape[1] > 1 else np.full(len(grid), np.inf)
     co = coalescence(grid, gaps, gap, gap_tol=1e3 * SQRT_EPS * float(radius)) if ev.shape[1] > 1 else {
-        "merge": [], "split": [], "merged_at_start": False, "closest_approach_at": float("nan"), "closest_gap_rad_per_s": float("inf")}
+        "merge": [], "split": [], "merged_at_start": False, "closest_approach_at": float("nan"), "closest_gap_rad_per_s": float("inf"),
+        "gap_tolerance_rad_per_s": float("nan")}
     cf = closed_form_boundaries(space, parameter, float(grid[0]), float(grid[-1]), overrides)
-    return Curve(label, dict(overrides), ev, sigma, tuple(crit), tuple(tuple(i) for i in intervals), co, cf, tol)
+    return Curve(label, dict(overrides), ev, sigma, tuple(crit), tuple(tuple(i) for i in intervals), co, cf, tol,
+                 tuple(frequency_hz(x) for x in crit))
 
 
 def run_sweep(space: ParameterSpace, spec) -> SweepResult:

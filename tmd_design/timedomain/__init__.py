@@ -23,7 +23,7 @@ from .scenarios import (
     Scenario,
     preset_expression,
     preset_options,
-    seed_robustness_scenarios,
+    drift_scenarios,
 )
 from .study import (
     NO_TMD,
@@ -31,8 +31,8 @@ from .study import (
     run_designs,
     run_spec,
     scenario_from_spec,
-    seed_robustness_study,
-    seed_tmd_design,
+    drift_scenarios_study,
+    reference_tmd_design,
 )
 
 __all__ = [
@@ -63,9 +63,9 @@ __all__ = [
     "run_designs",
     "run_spec",
     "scenario_from_spec",
-    "seed_robustness_scenarios",
-    "seed_robustness_study",
-    "seed_tmd_design",
+    "drift_scenarios",
+    "drift_scenarios_study",
+    "reference_tmd_design",
     "simulate",
     "simulate_geometric",
 ]

@@ -120,7 +120,7 @@ class TimeDomainStudy:
     Parameters
     ----------
     name
-        Study name (``time_domain`` for a problem's own runs, ``seed_robustness`` for the automatic
+        Study name (``time_domain`` for a problem's own runs, ``drift_scenarios`` for the automatic
         drift scenarios).
     runs
         Every run, in the order integrated.

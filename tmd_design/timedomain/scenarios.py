@@ -31,7 +31,7 @@ from ..spec.presets import PRESET_DURATION_S, PRESETS, preset_expression, preset
 from .expressions import parse_expression
 
 __all__ = ["PRESETS", "PRESET_DURATION_S", "ParameterVariation", "Scenario", "preset_expression", "preset_options",
-           "seed_robustness_scenarios"]
+           "drift_scenarios"]
 
 
 @dataclass(frozen=True)
@@ -103,7 +103,7 @@ class Scenario:
         )
 
 
-def seed_robustness_scenarios(
+def drift_scenarios(
     parameter: str = DRIFT,
     duration_s: float = PRESET_DURATION_S,
     initial_displacement_m: Mapping[str, float] | None = None,
@@ -124,7 +124,7 @@ def seed_robustness_scenarios(
                 duration_s=duration_s,
                 variations=(ParameterVariation(parameter, expr, "factor", f"r(t) = {expr}"),),
                 initial_displacement_m=dict(initial_displacement_m or {"y": 1e-3}),
-                description=f"seed robustness preset '{name}' on {parameter}",
+                description=f"drift preset '{name}' on {parameter}",
             )
         )
     return tuple(out)

@@ -7,10 +7,10 @@ from ..core import Design
 from ..spec.loader import ProblemError
 from ..spec.problem import Problem
 from .result import TimeDomainStudy
-from .study import design_from_spec, run_spec, seed_robustness_study
+from .study import design_from_spec, run_spec, drift_scenarios_study
 
 # With a design section and no time_domain section, the seed's drift scenarios run for these.
-AUTOMATIC = ("no_tmd", "seed_tmd", "optimised")
+AUTOMATIC = ("no_tmd", "reference_tmd")
 
 
 def applies(problem: Problem) -> bool:
@@ -29,13 +29,15 @@ def own_designs(ctx: Context) -> list[Design]:
 def run(spec, ctx: Context) -> TimeDomainStudy:
     try:
         if spec is None:
-            chosen = [ctx.catalogue.get(n) for n in AUTOMATIC if n in ctx.catalogue]
+            names = (*AUTOMATIC, ctx.problem.design.objectives[0])  # and the primary design
+            chosen = [ctx.catalogue.get(n) for n in names if n in ctx.catalogue]
             # the perturbation starts where the designed TMD sits (the DOF that moves in the mode)
             dof = ctx.problem.design.tmds[0].dof
-            return seed_robustness_study(ctx.host, chosen, ctx.host.drift_target, ctx.options,
+            return drift_scenarios_study(ctx.host, chosen, ctx.host.drift_target, ctx.options,
                                          initial_displacement_m={dof: 1e-3})
         cat = ctx.catalogue.with_designs(own_designs(ctx))
-        return run_spec(spec, ctx.host, {n: cat.get(n) for n in cat}, ctx.options)
+        return run_spec(spec, ctx.host, {n: cat.get(n) for n in (*cat, *cat.aliases) if cat.resolve(n) in cat},
+                        ctx.options)
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"time_domain: {exc.args[0] if exc.args else exc}") from None
 

@@ -3,7 +3,7 @@
 Entry points:
 
 * :func:`run_designs` -- a host, named TMD designs (SI values) and scenarios -> :class:`TimeDomainStudy`;
-* :func:`seed_robustness_study` -- the seed's three drift presets for given designs, with the
+* :func:`drift_scenarios_study` -- the seed's three drift presets for given designs, with the
   nominal stability and the Floquet exponent of each design beside the time series;
 * :func:`run_spec` -- a problem's ``time_domain`` section.
 
@@ -18,7 +18,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from ..core import DRIFT, SEED_TMD_RATIOS, TMD, Design
+from ..core import DRIFT, REFERENCE_TMD_RATIOS, TMD, Design
 from ..core.design import NO_TMD
 from ..floquet import floquet
 from ..models import SymbolicModel, host_mass, with_tmds
@@ -27,16 +27,16 @@ from ..stability import spectral_abscissa
 from .integrate import IntegratorOptions, simulate
 from .nonlinear import GeometricOscillator, simulate_geometric
 from .result import RunResult, TimeDomainStudy, analyse
-from .scenarios import ParameterVariation, Scenario, seed_robustness_scenarios
+from .scenarios import ParameterVariation, Scenario, drift_scenarios
 
-__all__ = ["NO_TMD", "design_from_spec", "run_designs", "run_spec", "scenario_from_spec", "seed_robustness_study",
-           "seed_tmd_design"]
+__all__ = ["NO_TMD", "design_from_spec", "run_designs", "run_spec", "scenario_from_spec", "drift_scenarios_study",
+           "reference_tmd_design"]
 
 
-def seed_tmd_design(
-    host: SymbolicModel, frequency_hz: float = 260.0, dof: str = "y", name: str = "seed_tmd",
-    mass_ratio: float = SEED_TMD_RATIOS[0], tuning_ratio: float = SEED_TMD_RATIOS[1],
-    damping_ratio: float = SEED_TMD_RATIOS[2], tmd_name: str = "tmd1",
+def reference_tmd_design(
+    host: SymbolicModel, frequency_hz: float = 260.0, dof: str = "y", name: str = "reference_tmd",
+    mass_ratio: float = REFERENCE_TMD_RATIOS[0], tuning_ratio: float = REFERENCE_TMD_RATIOS[1],
+    damping_ratio: float = REFERENCE_TMD_RATIOS[2], tmd_name: str = "tmd1",
 ) -> Design:
     """The seed's TMD: 5 % mass ratio, 10 % damping ratio, tuned to the 260 Hz moan, on y."""
     tmd = TMD.from_ratios(tmd_name, dof, mass_ratio, tuning_ratio, damping_ratio, host_mass(host, dof), frequency_hz)
@@ -65,7 +65,7 @@ def run_designs(
     return TimeDomainStudy(name, tuple(runs))
 
 
-def seed_robustness_study(
+def drift_scenarios_study(
     host: SymbolicModel,
     designs: Sequence[Design],
     parameter: str = DRIFT,
@@ -86,8 +86,8 @@ def seed_robustness_study(
     """
     if initial_displacement_m is None:
         initial_displacement_m = {"y" if "y" in host.dof_names else host.dof_names[0]: 1e-3}
-    scenarios = seed_robustness_scenarios(parameter, duration_s, initial_displacement_m)
-    study = run_designs(host, designs, scenarios, options, integrator, name="seed_robustness")
+    scenarios = drift_scenarios(parameter, duration_s, initial_displacement_m)
+    study = run_designs(host, designs, scenarios, options, integrator, name="drift_scenarios")
     nominal, checks = [], []
     for d in designs:
         model = with_tmds(host, list(d.tmds))
@@ -149,8 +149,9 @@ def run_spec(
 ) -> TimeDomainStudy:
     """Run a validated ``TimeDomainSpec`` on ``host``.
 
-    ``designs`` adds named designs computed elsewhere (e.g. ``"optimised"``); ``no_tmd`` and the
-    section's own ``designs`` are always available. Unknown names raise with the known ones.
+    ``designs`` adds named designs computed elsewhere (e.g. ``"min_max_growth"``; an alias may map to
+    a design of another name, whose own name the results carry); ``no_tmd`` and the section's own
+    ``designs`` are always available. Unknown names raise with the known ones.
     """
     known = _known_designs(spec, host, designs)
     runs: list[RunResult] = []
@@ -167,5 +168,5 @@ def run_spec(
         for dname in run.designs:
             model = with_tmds(host, list(known[dname].tmds))
             traj, ta, sig = simulate(model, scen, integ, name=f"{run.name}:{dname}")
-            runs.append(analyse(run.name, dname, traj, ta, sig, run.growth_window_s, run.description))
+            runs.append(analyse(run.name, known[dname].name, traj, ta, sig, run.growth_window_s, run.description))
     return TimeDomainStudy("time_domain", tuple(runs))

@@ -24,7 +24,7 @@ def summary(study) -> dict:
 
 def _row(e, selected: int) -> str:
     p, v = e.parameters, e.design.variables[0]
-    seed = next((b.worst_case_growth_rate for b in e.design.baselines if b.name == "seed_tmd"), float("nan"))
+    seed = next((b.worst_case_growth_rate for b in e.design.baselines if b.name == "reference_tmd"), float("nan"))
     mark = " (selected)" if e.index == selected else ""
     cert = "n/a" if e.certified_decay_rate_per_s is None else f"{e.certified_decay_rate_per_s:.4g}"
     nan = float("nan")
@@ -38,7 +38,7 @@ def markdown(study, figures) -> str:
     lines = ["The calibration has more than one verified solution within its bounds. Each branch is an "
              "equally good fit to the measured mode, and the TMD recommendation can differ between them.", "",
              "| branch | side of crossing | kx / ky / kc [N/m] | mu | TMD mass / tuning / damping ratio | f_TMD [Hz] | "
-             "verified worst case [1/s] | certified decay [1/s] | seed TMD worst [1/s] |",
+             "verified worst case [1/s] | certified decay [1/s] | reference_tmd worst [1/s] |",
              "|---|---|---|---|---|---|---|---|---|"]
     lines += [_row(e, study.selected) for e in study.entries]
     lines.append("")

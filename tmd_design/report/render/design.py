@@ -8,7 +8,7 @@ import numpy as np
 from ..figures import figure, pretty
 
 KINDS = ("design", "design_objective")
-SEED_TMD_LABEL = "seed TMD"
+REFERENCE_TMD_LABEL = "reference_tmd"
 
 
 def baseline_summary(b) -> dict:
@@ -68,11 +68,11 @@ def objective_summary(r) -> dict:
 
 
 def equal_mass_summary(study) -> dict | None:
-    e, b = study.equal_mass, study.equal_mass_seed
+    e, b = study.equal_mass, study.equal_mass_reference
     if e is None:
         return None
-    return {"mass_ratio": e.variables[0]["mass_ratio"], "optimised": objective_summary(e),
-            "seed_tmd_worst_case_growth_rate_per_s": None if b is None else b.worst_case_growth_rate,
+    return {"mass_ratio": e.variables[0]["mass_ratio"], "designed": objective_summary(e),
+            "reference_tmd_worst_case_growth_rate_per_s": None if b is None else b.worst_case_growth_rate,
             "improvement_per_s": None if b is None else b.worst_case_growth_rate - e.worst_case_growth_rate}
 
 
@@ -233,17 +233,17 @@ def objective_markdown(r, figures) -> str:
 
 def equal_mass_markdown(study) -> str:
     s = equal_mass_summary(study)
-    e, b = study.equal_mass, study.equal_mass_seed
+    e, b = study.equal_mass, study.equal_mass_reference
     v = e.variables[0]
     seed = "-" if b is None else f"{b.variables[0]['tuning_ratio']:.4f} | {b.variables[0]['damping_ratio']:.4f} | -"
     seed_worst = "n/a" if b is None else f"{b.worst_case_growth_rate:+.4g}"
-    text = [f"### At equal mass: optimised against the seed's TMD ({100 * s['mass_ratio']:.3g} % mass)", "",
+    text = [f"### At equal mass: the design against reference_tmd ({100 * s['mass_ratio']:.3g} % mass)", "",
             "| design | tuning ratio | damping ratio | f [Hz] | verified worst case [1/s] |", "|---|---|---|---|---|",
-            f"| {SEED_TMD_LABEL} | {seed} | {seed_worst} |",
-            f"| optimised (tuning, damping free) | {v['tuning_ratio']:.4f} | {v['damping_ratio']:.4f} | "
+            f"| {REFERENCE_TMD_LABEL} | {seed} | {seed_worst} |",
+            f"| {e.objective} at equal mass (tuning, damping free) | {v['tuning_ratio']:.4f} | {v['damping_ratio']:.4f} | "
             f"{v['frequency_hz']:.2f} | {e.worst_case_growth_rate:+.4g} |", ""]
     if b is not None:
-        text.append(f"At the same mass the optimised TMD lowers the worst-case growth rate by "
+        text.append(f"At the same mass the designed TMD lowers the worst-case growth rate by "
                     f"{s['improvement_per_s']:.4g} 1/s over the drift range (same scenarios and dense verification).")
     return "\n".join(text) + "\n"
 

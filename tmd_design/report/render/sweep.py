@@ -15,6 +15,7 @@ def _curve(r, c) -> dict:
         "label": c.label,
         "set": dict(c.overrides),
         "critical_values": list(c.critical_values),
+        "critical_frequencies_hz": list(c.critical_frequencies_hz),
         "unstable_intervals": [list(i) for i in c.unstable_intervals],
         "closed_form": None if c.closed_form is None else dict(c.closed_form),
         "coalescence": dict(c.coalescence),
@@ -32,6 +33,7 @@ def summary(r) -> dict:
         "range": [float(r.grid[0]), float(r.grid[-1])],
         "points": int(len(r.grid)),
         "critical_values": list(r.main.critical_values),
+        "critical_frequencies_hz": list(r.main.critical_frequencies_hz),
         "unstable_intervals": [list(i) for i in r.main.unstable_intervals],
     }
     out.update({k: v for k, v in _curve(r, r.main).items() if k not in out})
@@ -54,22 +56,44 @@ def draw_root_locus(r, axes=None):
         ims = np.sort(c.eigenvalues.imag, axis=1)
         res = np.sort(c.eigenvalues.real, axis=1)
         for j in range(c.eigenvalues.shape[1]):
-            lab = c.label if j == 0 else None
+            lab = (f"{c.label}: all modes" if c is r.main else c.label) if j == 0 else None
             ax_im.plot(r.grid, ims[:, j], label=lab, **st)
             ax_re.plot(r.grid, res[:, j], label=lab, **st)
-        for x in c.critical_values:
-            ax_re.axvline(x, color=st["color"], lw=0.7, ls="--")
+        for x, f in zip(c.critical_values, c.critical_frequencies_hz or (None,) * len(c.critical_values)):
+            lab = None if f is None else f"critical {pretty(r.parameter)} = {x:.4g} ({f:.4g} Hz)"
+            ax_re.axvline(x, color=st["color"], lw=0.7, ls="--", label=lab if c is r.main else None)
+    # which branch is which: the least stable mode (the spectral abscissa) marked in both panels
+    ls = r.main.least_stable
+    step = max(1, len(r.grid) // 150)
+    ax_im.plot(r.grid[::step], np.abs(ls.imag[::step]), ".", color="tab:red", ms=3, label="least stable mode")
+    ax_re.plot(r.grid[::step], ls.real[::step], ".", color="tab:red", ms=3, label="least stable mode")
     ax_im.set_ylabel("Im λ [rad/s]")
     ax_re.set_ylabel("Re λ = growth rate σ [1/s]")
     ax_re.set_xlabel(pretty(r.parameter))
     mark_zero(ax_re)
-    ax_im.legend(loc="best")
+    ax_im.legend(loc="best", fontsize="small")
+    ax_re.legend(loc="best", fontsize="small")
     ax_im.set_title(f"Root locus: {r.name}")
     return fig
 
 
 def _fmt_values(values) -> str:
     return ", ".join(f"{v:.10g}" for v in values) or "none"
+
+
+def _coalescence_text(co, parameter: str) -> str:
+    """What the merge/split numbers measure: threshold crossings of the smallest frequency gap."""
+    tol = co.get("gap_tolerance_rad_per_s")
+    closest = (f"closest approach {co['closest_gap_rad_per_s']:.4g} rad/s at {parameter} = "
+               f"{co['closest_approach_at']:.6g}")
+    if not (co["merge"] or co["split"]):
+        return f"The two closest frequencies never come within {tol:.3g} rad/s of each other; {closest}."
+    into = (f"falls below it at {parameter} = " + ", ".join(f"{x:.8g}" for x in co["merge"]) if co["merge"]
+            else "is below it from the start of the range")
+    out = (f"rises above it at {parameter} = " + ", ".join(f"{x:.8g}" for x in co["split"]) if co["split"]
+           else "stays below it to the end of the range")
+    return (f"Coalescence (the smallest gap between two frequencies below {tol:.3g} rad/s, a threshold of "
+            f"1.5e-5 of the spectral radius): the gap {into} and {out}; {closest}.")
 
 
 def markdown(r, figures) -> str:
@@ -89,12 +113,11 @@ def markdown(r, figures) -> str:
     if methods:
         lines += ["", "Closed forms: " + "; ".join(sorted(methods)) + "."]
     co = r.main.coalescence
-    if co["merge"] or co["split"]:
-        lines += ["", f"Frequencies merge at {', '.join(f'{x:.8g}' for x in co['merge']) or '-'} and split at "
-                      f"{', '.join(f'{x:.8g}' for x in co['split']) or '-'} ({r.parameter})."]
-    else:
-        lines += ["", f"Frequencies do not merge; closest approach {co['closest_gap_rad_per_s']:.4g} rad/s at "
-                      f"{r.parameter} = {co['closest_approach_at']:.6g}."]
+    lines += ["", _coalescence_text(co, r.parameter)]
+    if r.main.critical_frequencies_hz:
+        lines += ["", "Frequency of the mode that changes stability at each critical value: "
+                  + "; ".join(f"{r.parameter} = {x:.8g}: {f:.6g} Hz ({2 * np.pi * f:.6g} rad/s)"
+                              for x, f in zip(r.main.critical_values, r.main.critical_frequencies_hz)) + "."]
     for c in r.quoted_comparison():
         lines += ["", f"Quoted value {c['quoted']:g} ({c['source'] or 'quoted'}) against the exact "
                       f"{c['exact']:.10g}: relative difference {100 * c['relative_difference']:+.3g} %."]

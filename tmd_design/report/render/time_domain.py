@@ -17,7 +17,7 @@ from . import floquet as floquet_render
 
 KINDS = ("time_domain", "time_domain_run")
 
-# The seed robustness presets the per-design findings refer to: the progressive ramp (divergence
+# The drift presets the per-design findings refer to: the progressive ramp (divergence
 # time against the nominal instability) and the periodic drift the Floquet check is exact for.
 NOMINAL_SCENARIO = "progressive"
 FLOQUET_SCENARIO = "constant_sinusoidal"
@@ -55,8 +55,6 @@ def _nominal_finding(design: str, sigma0: float, run) -> str:
         f"without any drift: {factor:g}x is reached after ln(factor)/sigma = "
         f"{math.log(factor) / sigma0:.3f} s at constant sigma; {run.scenario} run: "
         + (f"diverged at {run.divergence_time_s:.3f} s." if run.diverged else "did not diverge.")
-        + " The seed attributes the no-TMD failure 'around t = 1 s' to the drift exceeding +-10 %; "
-        "the nominal instability alone explains that time."
     )
 
 
@@ -78,7 +76,7 @@ def _floquet_finding(design: str, fr, run) -> str:
 
 def findings(study) -> list[str]:
     """The study's findings: geometric runs, one sentence per linear run, then per design the
-    nominal instability and the Floquet check (seed robustness study)."""
+    nominal instability and the Floquet check (drift scenarios)."""
     out = [f"{r.scenario} (geometric nonlinear, L = {r.anchor_distance_m:g} m): {headline(r)}."
            for r in study.runs if r.geometric]
     out += [run_finding(r) for r in study.runs if not r.geometric]
