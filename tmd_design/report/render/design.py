@@ -126,6 +126,17 @@ def draw_root_locus(r, axes=None):
     return axes[0].figure
 
 
+def _on_map(tuning: float, m) -> bool:
+    return abs(tuning - m.tuning_ratio) <= 1e-9 * max(1.0, m.tuning_ratio) + 1e-12
+
+
+def off_map_designs(r) -> str:
+    """A sentence listing the marked designs whose tuning is on none of the maps."""
+    off = [f"{label} (tuning ratio {t:.3f})" for label, _, t, _ in r.curves.markers
+           if not any(_on_map(t, m) for m in r.curves.maps)]
+    return ("Drawn only on a map at its own tuning ratio; on neither map: " + ", ".join(off) + ".") if off else ""
+
+
 def draw_stability_map(r, m, ax=None):
     """One (mass ratio, damping ratio) map at a tuning ratio; the optimum and baselines marked."""
     if ax is None:
@@ -137,17 +148,18 @@ def draw_stability_map(r, m, ax=None):
         cs = ax.contour(m.damping_ratio, m.mass_ratio, W, levels=[0.0], colors="w", linewidths=1.5)
         ax.clabel(cs, fmt={0.0: "σ = 0"}, fontsize=7)
     for k, (label, mass, tuning, damping) in enumerate(r.curves.markers):
-        # A design is drawn as a point of this map only at this map's tuning; elsewhere it is a
-        # cross labelled with its own tuning (the map says nothing about it).
-        here = abs(tuning - m.tuning_ratio) < 1e-9 * max(1.0, m.tuning_ratio) + 1e-12
+        # A design is a point of this map only at this map's tuning; at any other tuning the map
+        # says nothing about it, so it is not drawn (the report lists it: off_map_designs).
+        if not _on_map(tuning, m):
+            continue
         if k == 0:
-            ax.plot(damping, mass, "k*" if here else "k+", ms=12 if here else 9,
-                    label=label if here else f"{label} (tuning {tuning:.3f})")
-        elif here:
-            ax.plot(damping, mass, "o", mfc="none", ms=8, label=label)
+            ax.plot(damping, mass, "k*", ms=12, label=r.objective)
         else:
-            ax.plot(damping, mass, "x", ms=6, label=f"{label} (tuning {tuning:.3f})")
-    ax.set_title(f"{m.title}: tuning ratio {m.tuning_ratio:.4f}")
+            ax.plot(damping, mass, "o", mfc="none", ms=8, label=label)
+    title = f"{m.title}: tuning ratio {m.tuning_ratio:.4f}"
+    if np.min(W) > 0:
+        title += f"\nno stable design at this tuning (best {np.min(W):+.3g} 1/s)"
+    ax.set_title(title, fontsize=10)
     ax.set_xlabel("TMD damping ratio [-]")
     ax.set_ylabel("mass ratio [-]")
     ax.figure.colorbar(pc, ax=ax, label="worst-case growth rate [1/s]")
@@ -158,7 +170,8 @@ def draw_stability_maps(r):
     fig, axs = figure(1, len(r.curves.maps), size=(11, 4.3), sharey=True)
     for ax, m in zip(np.atleast_1d(axs), r.curves.maps):
         draw_stability_map(r, m, ax)
-        ax.legend(fontsize=7, loc="upper right")
+        if ax.get_legend_handles_labels()[0]:
+            ax.legend(fontsize=7, loc="upper right")
     return fig
 
 
@@ -228,6 +241,8 @@ def objective_markdown(r, figures) -> str:
     if c is not None and c.maps:
         lines += ["", figures.add(f"design_{r.objective}_map", draw_stability_maps(r),
                                   "Worst-case stability map over (mass ratio, damping ratio)")]
+        if off_map_designs(r):
+            lines += ["", off_map_designs(r)]
     return "\n".join(lines) + "\n"
 
 

@@ -93,7 +93,7 @@ def draw_influence(r, axes=None):
     design, on two axes (rank correlation, quartile difference); returns the figure."""
     names = [p["parameter"] for p in r.parameters]
     if axes is None:
-        fig, (ax_r, ax_q) = figure(1, 2, size=(9.6, 0.5 * len(names) + 2.2), sharey=True)
+        fig, (ax_r, ax_q) = figure(1, 2, size=(11.5, 0.5 * len(names) + 2.2), sharey=True)
     else:
         ax_r, ax_q = axes
         fig = ax_r.figure
@@ -112,7 +112,7 @@ def draw_influence(r, axes=None):
         ax.axvline(0.0, color="k", lw=0.8)
     ax_r.set_xlabel("Spearman ρ with spectral abscissa [-]")
     ax_q.set_xlabel("ΔP(unstable), top − bottom quartile [-]")
-    ax_r.legend(loc="best")
+    ax_q.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))  # beside the bars, never over them
     fig.suptitle(f"Influence of the scattered parameters: {r.name}")
     return fig
 

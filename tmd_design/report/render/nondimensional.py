@@ -138,10 +138,14 @@ def _norm(z: np.ndarray) -> TwoSlopeNorm:
     return TwoSlopeNorm(vmin=min(lo, -eps), vcenter=0.0, vmax=max(hi, eps))
 
 
+_MARKERS = ("*", "P", "X", "D", "^", "v", "s", "p")
+
+
 def _marks(ax, marks) -> None:
-    for m in marks:
-        ax.plot([m.x], [m.y], "k*", ms=12)
-        ax.annotate(m.label, (m.x, m.y), textcoords="offset points", xytext=(6, 6))
+    # marked points in the legend (one marker each), not as text beside them: nearby points'
+    # labels would overlap
+    for m, marker in zip(marks, _MARKERS * (1 + len(marks) // len(_MARKERS))):
+        ax.plot([m.x], [m.y], marker=marker, ms=11, mec="k", mfc="gold", ls="none", label=m.label)
 
 
 def draw_pi_map(pm, ax=None):

@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from ...jsonsafe import json_float
-from ..figures import STYLE, figure, mark_zero
+from ..figures import STYLE, figure, mark_zero, pretty
 from . import floquet as floquet_render
 
 KINDS = ("time_domain", "time_domain_run")
@@ -198,11 +198,12 @@ def draw_amplitude(run, ax=None):
     ax.set_ylabel("amplitude ratio [-]")
     # Below a millionth of the initial amplitude the curve is the integrator's error, not response.
     _floor(ax)
-    ax.legend(fontsize=7, loc="upper left")
+    ax.legend(fontsize=7, loc="best")
     return ax.figure
 
 
 AMPLITUDE_FLOOR = 1e-6
+PORTRAIT_FLOOR = 1e-3  # of the largest amplitude ratio: smaller motion is invisible on the portrait
 
 
 def _floor(ax) -> None:
@@ -223,11 +224,18 @@ def draw_phase_portrait(run, ax=None):
         ix, iy = tr.dof_names.index("x"), tr.dof_names.index("y")
     else:
         ix, iy = 0, min(1, len(tr.dof_names) - 1)
-    xx, yy = _thin(tr.q[:, ix], tr.q[:, iy])
+    # Only while the motion is visible on the portrait's scale: a decayed tail thinned to a few
+    # thousand points would alias into zig-zags about the origin.
+    visible = np.flatnonzero(run.amplitude_ratio >= PORTRAIT_FLOOR * np.max(run.amplitude_ratio))
+    end = int(visible[-1]) + 1 if visible.size else len(tr.t_s)
+    xx, yy = _thin(tr.q[:end, ix], tr.q[:end, iy])
     ax.plot(xx, yy, lw=0.4)
+    if end < len(tr.t_s):
+        ax.set_title(f"phase portrait (t <= {tr.t_s[end - 1]:.3g} s)")
+    else:
+        ax.set_title("phase portrait")
     ax.set_xlabel(f"{tr.dof_names[ix]} [m]")
     ax.set_ylabel(f"{tr.dof_names[iy]} [m]")
-    ax.set_title("phase portrait")
     ax.set_aspect("equal", adjustable="datalim")
     return ax.figure
 
@@ -254,8 +262,7 @@ def draw_response(run, axes=None):
     for ax, key in zip(time_axes[n + 1:], tr.extra):
         tt, ee = _envelope(tr.t_s, tr.extra[key])
         ax.plot(tt, ee, lw=0.6, color="C2")
-        unit = "deg" if key.endswith("_deg") else ("N/m" if "N_per_m" in key else "SI")
-        ax.set_ylabel(f"{key} [{unit}]")
+        ax.set_ylabel(pretty(key))
     time_axes[-1].set_xlabel("t [s]")
     draw_phase_portrait(run, ax_portrait)
     fig = ax_portrait.figure
@@ -267,7 +274,7 @@ def draw_comparison(study, scenario: str, axes=None):
     """The designs of one scenario on the same axes: amplitude ratio (log) and the frozen-time
     spectral abscissa with its unstable stretches shaded; ``axes`` (top, bottom). Returns the figure."""
     if axes is None:
-        fig, (ax1, ax2) = figure(2, 1, size=(9, 6.5), sharex=True)
+        fig, (ax1, ax2) = figure(2, 1, size=(11, 6.5), sharex=True)
     else:
         ax1, ax2 = axes
     runs = [r for r in study.runs if r.scenario == scenario]
@@ -284,11 +291,12 @@ def draw_comparison(study, scenario: str, axes=None):
     ax1.axhline(fac, color="r", ls=":", lw=0.8, label=f"divergence threshold {fac:g}x")
     ax1.set_ylabel("||z|| / ||z(0)|| [-]")
     _floor(ax1)
-    ax1.legend(fontsize=8)
+    # legends beside the axes: inside they cover the curves of some designs
+    ax1.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     mark_zero(ax2, "sigma = 0")
     ax2.set_ylabel("frozen-time spectral abscissa [1/s]")
     ax2.set_xlabel("t [s]")
-    ax2.legend(fontsize=8)
+    ax2.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     ax1.set_title(f"scenario {scenario}: designs compared")
     return ax1.figure
 
