@@ -13,9 +13,10 @@ Problems (all in nondimensional time tau = omega_ref t with state z = [q, q'/ome
 
 Timing: median wall time over repeats of the integration call; for CasADi the one-off set-up
 (building the integrator) is reported separately. scipy evaluates the right-hand side through a
-compiled-graph CasADi Function (the same expression), so both sides use the same model code; on
-the time-invariant problems scipy also runs as a strong user would write it, with a numpy
-matrix-vector right-hand side (and the exact Jacobian for LSODA): ``scipy ... (numpy rhs)``.
+compiled-graph CasADi Function (the same expression), so both sides use the same model code; scipy
+also runs as a strong user would write it, with a numpy right-hand side (a matrix-vector product;
+for the time-varying problems A(t) = A0 + c(t) A1, exact because A is affine in the varying
+stiffness) and the exact Jacobian for LSODA: ``scipy ... (numpy rhs)``.
 
 Run: ``python benchmarks/bench_integrators.py [--repeats 5] [--rtol 1e-8]``; writes
 benchmarks/results_integrators.json and prints a table.
@@ -143,21 +144,48 @@ def run_problem(name, model, values, variations, duration, rtol, repeats):
             sol = solve_ivp(rhs, (0, tau_out[-1]), z0, method=meth, t_eval=tau_out, rtol=rtol, atol=atol)
             times.append(time.perf_counter() - t0)
         record(f"scipy {meth}", 0.0, times, sol.y.T, f"rtol {rtol:g}, nfev {sol.nfev}")
-    if lti:
-        # What a strong scipy user writes for a linear time-invariant system: a numpy matrix-vector
-        # right-hand side and, for the implicit methods, the constant Jacobian.
-        Ad = S @ A0 @ np.linalg.inv(S) / w
-        for meth in ("DOP853", "LSODA", "RK45"):
-            kw = {"jac": lambda s, y: Ad} if meth == "LSODA" else {}
-            times = []
-            for _ in range(repeats):
-                t0 = time.perf_counter()
-                sol = solve_ivp(lambda s, y: Ad @ y, (0, tau_out[-1]), z0, method=meth, t_eval=tau_out, rtol=rtol,
-                                atol=atol, **kw)
-                times.append(time.perf_counter() - t0)
-            record(f"scipy {meth} (numpy rhs)", 0.0, times, sol.y.T,
-                   f"rtol {rtol:g}, nfev {sol.nfev}" + (", exact Jacobian" if kw else ""))
+    # What a strong scipy user writes: a numpy right-hand side (matrix-vector product; a time-varying
+    # system as A(t) = A0 + c(t) A1, exact because A is affine in the varying stiffness) and, for
+    # LSODA, the exact Jacobian A(t).
+    matrix_of = numpy_system(model, values, variations, S, w)
+    for meth in ("DOP853", "LSODA", "RK45"):
+        kw = {"jac": lambda s, y: matrix_of(s)} if meth == "LSODA" else {}
+        times = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            sol = solve_ivp(lambda s, y: matrix_of(s) @ y, (0, tau_out[-1]), z0, method=meth, t_eval=tau_out,
+                            rtol=rtol, atol=atol, **kw)
+            times.append(time.perf_counter() - t0)
+        record(f"scipy {meth} (numpy rhs)", 0.0, times, sol.y.T,
+               f"rtol {rtol:g}, nfev {sol.nfev}" + (", exact Jacobian" if kw else ""))
     return rows
+
+
+def numpy_system(model, values, variations, S, w):
+    """tau -> scaled A(tau) in numpy: constant, or A0 + (p(t) - p0) A1 for one varying parameter
+    (p(t) from the variation's expression evaluated with the math module)."""
+    A_of = model.state_function()
+    P0 = model.parameter_vector(values)
+    Sinv = np.linalg.inv(S)
+
+    def scaled(P):
+        return S @ np.array(A_of(P)) @ Sinv / w
+
+    A0 = scaled(P0)
+    if not variations:
+        return lambda tau: A0
+    (var,) = variations
+    drift = var.drift(model.drift_target)
+    i = model.index(drift.parameter)
+    p0 = P0[i]
+    P1, P2 = P0.copy(), P0.copy()
+    P1[i], P2[i] = p0 + 1.0, p0 - 1.0
+    A1 = scaled(P1) - A0
+    if not np.allclose(scaled(P2), A0 - A1, rtol=1e-12, atol=1e-12 * np.abs(A0).max()):
+        raise ValueError(f"A is not affine in {drift.parameter}; the numpy right-hand side assumes it")
+    code = compile(var.expression, "<variation>", "eval")
+    env = {"sin": math.sin, "cos": math.cos, "pi": math.pi, "min": min, "max": max}
+    return lambda tau: A0 + (drift.value(eval(code, env, {"t": tau / w}), p0) - p0) * A1
 
 
 def main() -> None:

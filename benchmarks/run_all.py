@@ -208,9 +208,10 @@ def sec_integrators(d: dict) -> tuple[str, list[str]]:
         head.append(f"integrators, {prob}: fastest with rel. error < 1e-4 is {best['method']} "
                     f"({1e3 * best['median_s']:.2f} ms{ratio})")
     txt = (f"rtol {d['rtol']}, median [min, max] of {d['repeats']} repeats in ms; error = max abs deviation / max |reference|. "
-           "`scipy ... (numpy rhs)`: the right-hand side a strong scipy user writes for a time-invariant system (numpy "
-           "matrix-vector product, exact Jacobian for LSODA); the other scipy rows call a CasADi Function, and the "
-           "time-varying problems have only those (a numpy version of their drift was not written).\n\n"
+           "`scipy ... (numpy rhs)`: the right-hand side a strong scipy user writes (numpy matrix-vector product; "
+           "a time-varying system as A(t) = A0 + c(t) A1, exact because A is affine in the varying stiffness; exact "
+           "Jacobian for LSODA); the other scipy rows call a CasADi Function. The headline compares with the best "
+           "scipy row of either kind at the same accuracy bound.\n\n"
            + table(["problem", "method", "setup [ms]", "time [ms]", "rel. error", "reference", "note"], body))
     return txt, head
 

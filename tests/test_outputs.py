@@ -83,6 +83,20 @@ def test_the_exported_state_space_has_the_design_s_eigenvalues(tmp_path):
     np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(sc.A)), np.sort_complex(np.linalg.eigvals(ss.A)))
     with pytest.raises(KeyError, match="unknown design"):
         td.state_space(r, "nope")
+    _check_python_control(ss)
+
+
+def _check_python_control(ss):
+    # python-control keeps the names, and its damping ratios (control.damp) are the model's:
+    # zeta = -Re(lambda) / |lambda| of the LAPACK eigenvalues of the exported A.
+    control = pytest.importorskip("control")
+    sys_c = ss.to_control()
+    assert tuple(sys_c.state_labels) == ss.states and tuple(sys_c.input_labels) == ss.inputs
+    wn, zeta, poles = control.damp(sys_c, doprint=False)
+    lam = np.linalg.eigvals(ss.A)
+    order = np.argsort(np.abs(lam))
+    np.testing.assert_allclose(np.sort(wn), np.abs(lam)[order], rtol=1e-10)
+    np.testing.assert_allclose(np.sort(zeta), np.sort(-lam.real / np.abs(lam)), rtol=1e-9, atol=1e-12)
 
 
 def test_designs_are_exported_as_files(seed_run):
