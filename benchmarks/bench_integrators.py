@@ -164,7 +164,7 @@ def run_problem(name, model, values, variations, duration, rtol, repeats):
 def numpy_system(model, values, variations, S, w):
     """tau -> scaled A(tau) in numpy: constant, or A0 + (p(t) - p0) A1 for one varying parameter
     (p(t) from the variation's expression evaluated with the math module)."""
-    A_of = model.state_function()
+    A_of = model.state_function
     P0 = model.parameter_vector(values)
     Sinv = np.linalg.inv(S)
 
