@@ -9,7 +9,7 @@ factor r are ``interval_factor``.
 from __future__ import annotations
 
 from ...jsonsafe import json_float as _f
-from ..figures import figure, mark_zero
+from ..figures import figure, mark_zero, pretty
 
 KINDS = ("certificates", "certificate")
 
@@ -142,7 +142,7 @@ def draw_certificate(result, ax=None):
     if L is not None and L.widest_interval is not None:
         ax.axvspan(*L.widest_interval, color="C2", alpha=0.15, label="LMI: arbitrary variation certified")
     mark_zero(ax)
-    ax.set_xlabel(f"drift factor r ({f.parameter} = r x nominal)")
+    ax.set_xlabel(f"drift factor r ({pretty(f.parameter).rsplit(' [', 1)[0]} = r x nominal) [-]")
     ax.set_ylabel("spectral abscissa max Re λ [1/s]")
     ax.legend(loc="best")
     return fig

@@ -112,17 +112,34 @@ def draw_root_locus(r, axes=None):
     if axes is None:
         fig, axes = figure(1, 2, size=(11, 4.2))
     c = r.curves
-    for k in range(c.root_locus.shape[1]):
-        axes[0].plot(c.root_locus_r, c.root_locus[:, k].imag / (2 * np.pi), lw=1.2)
-        axes[1].plot(c.root_locus_r, c.root_locus[:, k].real, lw=1.2)
+    lam = c.root_locus
+    # Growth rates of the modes near the spectral abscissa set the scale: one heavily damped mode
+    # (an FE host's) would squash the others onto sigma = 0. Modes below the band are not drawn.
+    sa = lam.real.max(axis=1)
+    band = max(float(sa.max() - sa.min()), abs(float(sa.max())), 1.0)
+    floor = float(sa.min()) - 3.0 * band
+    shown = [k for k in range(lam.shape[1]) if lam[:, k].real.max() >= floor]
+    labelled = len(shown) <= 10
+    for k in shown:
+        f0 = lam[len(lam) // 2, k].imag / (2 * np.pi)
+        lab = f"mode {k + 1} ({f0:.4g} Hz)" if labelled else None
+        axes[0].plot(c.root_locus_r, lam[:, k].imag / (2 * np.pi), lw=1.2, label=lab)
+        axes[1].plot(c.root_locus_r, lam[:, k].real, lw=1.2, label=lab)
+    if len(shown) < lam.shape[1]:
+        axes[1].set_ylim(bottom=floor)
+        axes[1].set_title(f"growth rates ({lam.shape[1] - len(shown)} modes below {floor:.3g} 1/s not drawn)",
+                          fontsize=9)
+    else:
+        axes[1].set_title("growth rates")
+    if labelled:
+        axes[1].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, title="frequency at mid-range")
     axes[1].axhline(0.0, color="r", lw=0.8)
     axes[1].text(c.root_locus_r[0], 0.0, " σ = 0", color="r", va="bottom", fontsize=8)
     for a in axes:
         a.set_xlabel(_axis_label(c.axis))
     axes[0].set_ylabel("damped frequency Im(λ)/(2π) [Hz]")
     axes[1].set_ylabel("growth rate Re(λ) [1/s]")
-    axes[0].set_title("Root locus of the optimum: frequencies")
-    axes[1].set_title("growth rates")
+    axes[0].set_title(f"Root locus of {r.objective}: frequencies")
     return axes[0].figure
 
 
@@ -137,15 +154,15 @@ def off_map_designs(r) -> str:
     return ("Drawn only on a map at its own tuning ratio; on neither map: " + ", ".join(off) + ".") if off else ""
 
 
-def draw_stability_map(r, m, ax=None):
+def draw_stability_map(r, m, ax=None, lim: float | None = None):
     """One (mass ratio, damping ratio) map at a tuning ratio; the optimum and baselines marked."""
     if ax is None:
         fig, ax = figure(size=(5.8, 4.3))
     W = m.worst_growth_rate_per_s
-    lim = float(np.max(np.abs(W))) or 1.0
+    lim = lim or float(np.max(np.abs(W))) or 1.0
     pc = ax.pcolormesh(m.damping_ratio, m.mass_ratio, W, cmap="RdBu_r", vmin=-lim, vmax=lim, shading="auto")
     if np.min(W) < 0 < np.max(W):
-        cs = ax.contour(m.damping_ratio, m.mass_ratio, W, levels=[0.0], colors="w", linewidths=1.5)
+        cs = ax.contour(m.damping_ratio, m.mass_ratio, W, levels=[0.0], colors="k", linewidths=1.2)
         ax.clabel(cs, fmt={0.0: "σ = 0"}, fontsize=7)
     for k, (label, mass, tuning, damping) in enumerate(r.curves.markers):
         # A design is a point of this map only at this map's tuning; at any other tuning the map
@@ -156,7 +173,7 @@ def draw_stability_map(r, m, ax=None):
             ax.plot(damping, mass, "k*", ms=12, label=r.objective)
         else:
             ax.plot(damping, mass, "o", mfc="none", ms=8, label=label)
-    title = f"{m.title}: tuning ratio {m.tuning_ratio:.4f}"
+    title = m.title if m.title.startswith("tuning ratio") else f"{m.title}: tuning ratio {m.tuning_ratio:.4f}"
     if np.min(W) > 0:
         title += f"\nno stable design at this tuning (best {np.min(W):+.3g} 1/s)"
     ax.set_title(title, fontsize=10)
@@ -168,8 +185,10 @@ def draw_stability_map(r, m, ax=None):
 
 def draw_stability_maps(r):
     fig, axs = figure(1, len(r.curves.maps), size=(11, 4.3), sharey=True)
+    # one colour scale for the panels side by side
+    lim = max(float(np.max(np.abs(m.worst_growth_rate_per_s))) for m in r.curves.maps) or 1.0
     for ax, m in zip(np.atleast_1d(axs), r.curves.maps):
-        draw_stability_map(r, m, ax)
+        draw_stability_map(r, m, ax, lim)
         if ax.get_legend_handles_labels()[0]:
             ax.legend(fontsize=7, loc="upper right")
     return fig

@@ -90,7 +90,7 @@ def draw_shape(s, ax=None):
             nodes[key] = (x, y, acc + a**2)
         arr = np.array(list(nodes.values()))
         sc = ax.scatter(arr[:, 0], arr[:, 1], c=np.sqrt(arr[:, 2]), s=3, cmap="viridis")
-        ax.figure.colorbar(sc, ax=ax, label="|x| at the node (largest DOF component = 1)")
+        ax.figure.colorbar(sc, ax=ax, label="|x| at the node, largest DOF component = 1 [-]")
         ax.set_aspect("equal")
         ax.set_xlabel("x [m]")
         ax.set_ylabel("y [m]")
@@ -98,7 +98,7 @@ def draw_shape(s, ax=None):
         ax.plot(s.right_abs, lw=0.8, label="right shape |x|")
         ax.plot(s.left_abs, lw=0.8, alpha=0.7, label="left shape |y|")
         ax.set_xlabel("DOF index")
-        ax.set_ylabel("amplitude (max = 1)")
+        ax.set_ylabel("amplitude, max = 1 [-]")
         ax.legend(fontsize=8)
     ax.set_title(f"mode {s.mode}: {s.frequency_hz:.1f} Hz, growth rate {s.growth_rate_per_s:+.3g} 1/s")
     return ax.figure

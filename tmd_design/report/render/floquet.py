@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..figures import figure
+from ..figures import figure, pretty
 
 KINDS = ("floquet", "floquet_point", "floquet_map")
 
@@ -112,9 +112,14 @@ def draw_map(m, ax=None):
             if np.nanmin(grid) < 0 < np.nanmax(grid):
                 ax.contour(a, f, grid, levels=[0.0], colors=color, linestyles=ls)
                 ax.plot([], [], color=color, ls=ls, label=lab)  # legend proxy for the contour
-    ax.set_xlabel("drift amplitude a" + (" [-]" if m.drift.kind == "factor" else " [SI]"))
+    ax.set_xlabel("drift amplitude a [-]" if m.drift.kind == "factor" else
+                  f"drift amplitude a of {pretty(m.drift.parameter)}")
     ax.set_ylabel("drift frequency f [Hz]")
-    ax.set_title(m.label or f"Floquet stability map, {m.drift.parameter}")
+    title = m.label or f"Floquet stability map, {m.drift.parameter}"
+    top = float(np.nanmax(m.exponent_per_s))
+    if top < 0:
+        title += f"\nstable everywhere on the map (largest exponent {top:.3g} 1/s)"
+    ax.set_title(title, fontsize=10)
     if ax.get_legend_handles_labels()[0]:
         ax.legend(loc="upper right", fontsize=8)
     return fig

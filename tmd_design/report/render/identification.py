@@ -83,7 +83,7 @@ def draw_signal(mode, ax=None):
     ax.plot(t, mode.offset + env, color="C3", lw=1.4, label="offset +/- dominant envelope")
     ax.plot(t, mode.offset - env, color="C3", lw=1.4)
     ax.set_xlabel("time [s]")
-    ax.set_ylabel(f"channel {mode.channel}" if mode.channel else "signal")
+    ax.set_ylabel(_channel_label(mode.channel))
     ax.set_title(f"f = {mode.frequency_hz:.2f} Hz, sigma = {mode.growth_rate_per_s:+.2f} 1/s")
     ax.legend(fontsize=8, loc="upper left")
     return ax.figure
@@ -100,9 +100,19 @@ def draw_envelope(mode, ax=None):
                 label=f"A exp(sigma t), sigma = {mode.growth_rate_per_s:+.2f} 1/s")
     ax.semilogy(t, np.full_like(t, mode.residual_rms), "k:", lw=1, label="residual RMS")
     ax.set_xlabel("time [s]")
-    ax.set_ylabel("envelope")
+    ax.set_ylabel(f"envelope {_channel_label(mode.channel).split(' ', 1)[-1]}")
     ax.legend(fontsize=8, loc="lower right")
     return ax.figure
+
+
+def _channel_label(channel: str | None) -> str:
+    """``accel_m_per_s2`` -> ``accel [m/s^2]``; a channel without a unit suffix -> ``[signal unit]``."""
+    units = {"_m_per_s2": "m/s^2", "_m_per_s": "m/s", "_m": "m", "_N": "N", "_Pa": "Pa", "_V": "V"}
+    name = str(channel) if channel not in (None, "") else "signal"
+    for suffix, unit in units.items():
+        if name.endswith(suffix):
+            return f"{name[: -len(suffix)]} [{unit}]"
+    return f"channel {name} [signal unit]" if channel not in (None, "") else "signal [signal unit]"
 
 
 def draw_spectrum(mode, ax=None):
@@ -110,11 +120,11 @@ def draw_spectrum(mode, ax=None):
     if ax is None:
         _, ax = figure(size=(5.5, 3.7))
     ax.semilogy(mode.spectrum_hz, mode.spectrum, lw=0.8, color="0.3")
-    for fk, _, _ in mode.all_modes:
-        ax.axvline(fk, color="0.7", ls="--", lw=0.8)
+    for k, (fk, _, _) in enumerate(mode.all_modes):
+        ax.axvline(fk, color="0.7", ls="--", lw=0.8, label="fitted modes" if k == 0 else None)
     ax.axvline(mode.frequency_hz, color="C3", lw=1.2, label=f"identified {mode.frequency_hz:.2f} Hz")
     ax.set_xlabel("frequency [Hz]")
-    ax.set_ylabel("amplitude spectrum (Hann)")
+    ax.set_ylabel("amplitude spectrum (Hann) [signal unit]")
     ax.legend(fontsize=8)
     return ax.figure
 

@@ -46,7 +46,7 @@ def draw_map(r, ax=None):
     level = r.tolerance if np.any(S == 0.0) else 0.0
     crosses = bool(np.any(S <= level) and np.any(S > level))
     if crosses:
-        ax.contour(r.x, r.y, S, levels=[level], colors="w", linewidths=1.8)
+        ax.contour(r.x, r.y, S, levels=[level], colors="k", linewidths=1.4)
         ax.plot([], [], color="w", lw=1.8, label="σ = 0")
     for label, mx, my in r.markers:
         ax.plot(mx, my, marker="*", ms=11, mec="k", mfc="gold", ls="none", label=label)

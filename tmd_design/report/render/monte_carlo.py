@@ -82,7 +82,7 @@ def draw_histograms(r, ax=None):
         ax.hist(v, bins=bins, histtype="step", lw=1.5, label=f"{d.name}: P(unstable) = {100 * d.p_unstable:.2f} %")
     ax.axvline(0.0, color="k", lw=0.9, ls="--", label="σ = 0")
     ax.set_xlabel("spectral abscissa max Re λ [1/s]")
-    ax.set_ylabel("samples")
+    ax.set_ylabel("number of samples [-]")
     ax.set_title(f"Monte Carlo {r.name}: {r.n_samples} samples per design")
     ax.legend(loc="best")
     return ax.figure

@@ -205,7 +205,7 @@ def draw_collapse(col, axes=None):
         ax.plot(idx, c.canonical[:, GROWTH_RATE_W2], "x", ms=3, label="complete set held")
         ax.axhline(c.base_growth_rate_w2, color="k", lw=0.8, label="problem")
         ax.axhline(0.0, color="r", lw=0.8, ls="--", label="sigma = 0")
-        ax.set_xlabel("sample")
+        ax.set_xlabel("sample index [-]")
         ax.set_ylabel("growth rate sigma / w2 [-]")
         ax.set_title(c.label)
         ax.legend(fontsize=7)

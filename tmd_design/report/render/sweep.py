@@ -45,7 +45,7 @@ def summary(r) -> dict:
 def draw_root_locus(r, axes=None):
     """Imaginary and real parts of the eigenvalues against the parameter (two axes); returns the figure."""
     if axes is None:
-        fig, (ax_im, ax_re) = figure(2, 1, size=(6.4, 5.6), sharex=True)
+        fig, (ax_im, ax_re) = figure(2, 1, size=(9.0, 5.6), sharex=True)
     else:
         ax_im, ax_re = axes
         fig = ax_im.figure
@@ -62,17 +62,24 @@ def draw_root_locus(r, axes=None):
         for x, f in zip(c.critical_values, c.critical_frequencies_hz or (None,) * len(c.critical_values)):
             lab = None if f is None else f"critical {pretty(r.parameter)} = {x:.4g} ({f:.4g} Hz)"
             ax_re.axvline(x, color=st["color"], lw=0.7, ls="--", label=lab if c is r.main else None)
-    # which branch is which: the least stable mode (the spectral abscissa) marked in both panels
+    # which branch is which: the least stable mode (the spectral abscissa) marked in both panels,
+    # only where it is one mode (where two share the largest real part, e.g. undamped, it is not)
     ls = r.main.least_stable
+    re_sorted = np.sort(r.main.eigenvalues.real, axis=1)
+    scale = np.abs(r.main.eigenvalues).max()
+    unique = (re_sorted[:, -1] - re_sorted[:, -2] > 1e-6 * scale) if re_sorted.shape[1] > 1 else np.ones(len(ls), bool)
     step = max(1, len(r.grid) // 150)
-    ax_im.plot(r.grid[::step], np.abs(ls.imag[::step]), ".", color="tab:red", ms=3, label="least stable mode")
-    ax_re.plot(r.grid[::step], ls.real[::step], ".", color="tab:red", ms=3, label="least stable mode")
+    idx = np.arange(0, len(r.grid), step)
+    idx = idx[unique[idx]]
+    ax_im.plot(r.grid[idx], np.abs(ls.imag[idx]), ".", color="tab:red", ms=3, label="least stable mode")
+    ax_re.plot(r.grid[idx], ls.real[idx], ".", color="tab:red", ms=3, label="least stable mode")
     ax_im.set_ylabel("Im λ [rad/s]")
     ax_re.set_ylabel("Re λ = growth rate σ [1/s]")
     ax_re.set_xlabel(pretty(r.parameter))
     mark_zero(ax_re)
-    ax_im.legend(loc="best", fontsize="small")
-    ax_re.legend(loc="best", fontsize="small")
+    # beside the panels: inside, a legend covers branches of some sweep
+    ax_im.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+    ax_re.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     ax_im.set_title(f"Root locus: {r.name}")
     return fig
 

@@ -10,6 +10,7 @@ import re
 import matplotlib as mpl
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from ...jsonsafe import json_float
 from ..figures import STYLE, figure, mark_zero, pretty
@@ -29,11 +30,14 @@ _BUCKETS = 1500  # time slices of a drawn history: about the figure's pixel colu
 # --- words -------------------------------------------------------------------------------------
 
 def headline(run) -> str:
-    """One phrase: diverged when, or bounded with peak ratio and fitted growth."""
+    """One phrase: diverged when; growing (still below the divergence threshold) or bounded, with
+    peak ratio and fitted growth."""
     if run.diverged:
         return f"diverged at t = {run.divergence_time_s:.3f} s"
+    growing = run.envelope.growth_rate_per_s > 0 and run.amplitude_ratio[-1] > 1.0
+    what = "growing, not diverged" if growing else "bounded"
     return (
-        f"bounded over {run.trajectory.t_s[-1]:.3g} s (peak ratio {run.amplitude_ratio.max():.3g}, "
+        f"{what} over {run.trajectory.t_s[-1]:.3g} s (peak ratio {run.amplitude_ratio.max():.3g}, "
         f"fitted growth {run.envelope.growth_rate_per_s:.3g} 1/s)"
     )
 
@@ -69,7 +73,8 @@ def _floquet_finding(design: str, fr, run) -> str:
         f"(frozen-time max {fr.frozen_max_per_s:.4g}, mean {fr.frozen_mean_per_s:.4g} 1/s, frozen-unstable "
         f"{100 * fr.frozen_unstable_fraction:.0f} % of the period); time series "
         + (f"diverged at {run.divergence_time_s:.3f} s" if run.diverged else
-           f"bounded with fitted growth {run.envelope.growth_rate_per_s:.4g} 1/s")
+           f"{'growing' if run.envelope.growth_rate_per_s > 0 and run.amplitude_ratio[-1] > 1.0 else 'bounded'} "
+           f"with fitted growth {run.envelope.growth_rate_per_s:.4g} 1/s")
         + "."
     )
 
@@ -211,7 +216,7 @@ def _floor(ax) -> None:
     integrator's error (rtol ~1e-8 of the largest state), not response."""
     lo, hi = ax.get_ylim()
     if lo < AMPLITUDE_FLOOR:
-        ax.set_ylim(AMPLITUDE_FLOOR, max(hi, 10 * AMPLITUDE_FLOOR))
+        ax.set_ylim(0.5 * AMPLITUDE_FLOOR, max(hi, 10 * AMPLITUDE_FLOOR))
         ax.axhline(AMPLITUDE_FLOOR, color="0.6", lw=0.6, ls="--", label="floor: 1e-6 of the initial amplitude")
 
 
@@ -237,6 +242,10 @@ def draw_phase_portrait(run, ax=None):
     ax.set_xlabel(f"{tr.dof_names[ix]} [m]")
     ax.set_ylabel(f"{tr.dof_names[iy]} [m]")
     ax.set_aspect("equal", adjustable="datalim")
+    # few ticks in scientific notation: millimetre amplitudes written out overlap each other
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(MaxNLocator(4))
+    ax.ticklabel_format(style="sci", scilimits=(-2, 3))
     return ax.figure
 
 
