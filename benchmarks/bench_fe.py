@@ -1,7 +1,9 @@
 """The FE path on the shipped 16,450-DOF disc-and-pad model (issue 18's targets).
 
 Run: ``python benchmarks/bench_fe.py [--repeats 1]``; writes ``benchmarks/results_fe.json``. Each
-repeat runs ``problems/fe_disc_brake.yaml`` through the pipeline in a fresh subprocess with
+repeat runs ``problems/fe_disc_brake.yaml`` through the pipeline in a fresh subprocess, on the
+shipped model and on a 20,450-DOF refinement of it (the generator with 25 instead of 20 elements
+through the disc width, written to a temporary folder: the size the issue's targets name), with
 placement designs off (``design_top: 0``, so the design's own time is seen), and reports the time
 of every stage, peak RSS of that process, and the accuracy numbers the run itself measured: the
 projected and the designer's reduced-model eigenvalue against the full sparse eigensolve, the
@@ -43,27 +45,51 @@ print(json.dumps({"wall_s": wall, "timings_s": s["timings_s"], "cea_timings_s": 
 """
 
 
+def refined_problem(folder: Path, nr_disc: int = 25) -> Path:
+    """The shipped problem on the generator's model with ``nr_disc`` elements through the disc width."""
+    import importlib.util
+    import shutil
+
+    spec = importlib.util.spec_from_file_location("gen", ROOT / "problems" / "data" / "make_fe_disc_brake.py")
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    gen.NR_DISC = nr_disc
+    gen.write(gen.build_model(), folder / "data" / "fe_disc_brake")
+    shutil.copy(ROOT / "problems" / "fe_disc_brake.yaml", folder / "fe_disc_brake.yaml")
+    return folder / "fe_disc_brake.yaml"
+
+
+def run_child(src: Path, tmp: str) -> dict:
+    script = Path(tmp) / "child.py"
+    script.write_text(CHILD)
+    p = subprocess.run([sys.executable, str(script), str(src)], capture_output=True, text=True, timeout=3600)
+    if p.returncode != 0:
+        return {"status": "failed", "message": p.stderr[-1500:]}
+    return json.loads(p.stdout.strip().splitlines()[-1])
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=1)
     ap.add_argument("--out", default=str(HERE / "results_fe.json"))
     a = ap.parse_args()
-    runs = []
-    for _ in range(a.repeats):
-        with tempfile.TemporaryDirectory() as tmp:
-            script = Path(tmp) / "child.py"
-            script.write_text(CHILD)
-            p = subprocess.run([sys.executable, str(script), str(ROOT / "problems" / "fe_disc_brake.yaml")],
-                               capture_output=True, text=True, timeout=3600)
-        if p.returncode != 0:
-            runs.append({"status": "failed", "message": p.stderr[-1500:]})
-            continue
-        runs.append(json.loads(p.stdout.strip().splitlines()[-1]))
-        print(json.dumps({k: runs[-1][k] for k in ("wall_s", "timings_s", "peak_rss_mb")}), flush=True)
-    ok = [r for r in runs if r.get("status") != "failed"]
-    med = {k: statistics.median(r["timings_s"][k] for r in ok) for k in (ok[0]["timings_s"] if ok else {})}
-    write_json(Path(a.out), {"machine": machine(), "versions": versions(), "repeats": a.repeats, "runs": runs,
-                             "median_timings_s": med})
+    out = {"machine": machine(), "versions": versions(), "repeats": a.repeats}
+    for key in ("shipped", "refined_20k"):
+        runs = []
+        for _ in range(a.repeats):
+            with tempfile.TemporaryDirectory() as tmp:
+                src = ROOT / "problems" / "fe_disc_brake.yaml" if key == "shipped" else refined_problem(Path(tmp))
+                runs.append(run_child(src, tmp))
+            if runs[-1].get("status") != "failed":
+                print(key, json.dumps({k: runs[-1][k] for k in ("n_dof", "wall_s", "timings_s", "peak_rss_mb")}),
+                      flush=True)
+        ok = [r for r in runs if r.get("status") != "failed"]
+        out[key] = {"runs": runs,
+                    "median_timings_s": {k: statistics.median(r["timings_s"][k] for r in ok)
+                                         for k in (ok[0]["timings_s"] if ok else {})}}
+    # the shipped model's runs stay where earlier readers of this file look for them
+    out["runs"], out["median_timings_s"] = out["shipped"]["runs"], out["shipped"]["median_timings_s"]
+    write_json(Path(a.out), out)
 
 
 if __name__ == "__main__":

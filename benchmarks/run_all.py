@@ -341,29 +341,47 @@ def sec_fuzz_inputs(d: dict) -> tuple[str, list[str]]:
             [f"fuzz: {d['inputs']} malformed inputs, {len(d['tracebacks'])} tracebacks, peak RSS {d['peak_rss_mb']:.0f} MB"])
 
 
-def sec_fe(d: dict) -> tuple[str, list[str]]:
+def _fe_column(d: dict) -> tuple[list[str], dict] | None:
     ok = [r for r in d["runs"] if r.get("status") != "failed"]
     if not ok:
-        return "No successful run.", []
-    r = ok[-1]
+        return None
+    r, t = ok[-1], d["median_timings_s"]
     c = r["checks"][0] if r["checks"] else {}
     a = r["attachment"][0] if r["attachment"] else {}
     fv = r["fe_verification"][0] if r["fe_verification"] else {}
-    rows = [["DOFs / real modes / reduced coordinates", f"{r['n_dof']} / {r['real_modes']} / {r['reduced_dofs']}"],
-            ["build: read, check, real modes, host CEA [s]", f(d["median_timings_s"].get("build_model"))],
-            ["CEA stage: full-model checks, attachment, shapes [s]", f(d["median_timings_s"].get("cea"))],
-            ["robust design on the reduced model [s]", f(d["median_timings_s"].get("design"))],
-            ["every design on the full model [s]", f(d["median_timings_s"].get("fe_verification"))],
-            ["whole run [s] (median)", f(statistics.median(x["wall_s"] for x in ok))],
-            ["peak RSS [MB]", f(max(x["peak_rss_mb"] for x in ok), ".0f")],
-            ["unstable eigenvalue: projection vs full (relative)", f(c.get("relative_difference"))],
-            ["unstable eigenvalue: designer's reduced model vs full", f(c.get("relative_difference_reduced_model"))],
-            ["attachment correction: error with / without", f"{f(a.get('relative_error_corrected'))} / {f(a.get('relative_error_uncorrected'))}"],
-            ["design spectral abscissa reduced / full [1/s]", f"{f(fv.get('spectral_abscissa_reduced_per_s'), '.6g')} / {f(fv.get('spectral_abscissa_full_per_s'), '.6g')}"],
-            ["design worst case [1/s], verified", f"{f(r['design_worst_per_s'], '.4g')}, {r['verified']}"]]
-    return (f"`problems/fe_disc_brake.yaml` with placement designs off, {len(ok)} run(s), each in a fresh process.\n\n"
-            + table(["measure", "value"], rows), [f"FE 16,450 DOFs: whole run {statistics.median(x['wall_s'] for x in ok):.0f} s, "
-                                                  f"peak RSS {max(x['peak_rss_mb'] for x in ok):.0f} MB"])
+    design_and_check = (t.get("design") or 0.0) + (t.get("fe_verification") or 0.0)
+    col = [f"{r['n_dof']} / {r['real_modes']} / {r['reduced_dofs']}", f(t.get("build_model")), f(t.get("cea")),
+           f(t.get("design")), f(t.get("fe_verification")), f(design_and_check), f(t.get("time_domain")),
+           f(statistics.median(x["wall_s"] for x in ok)), f(max(x["peak_rss_mb"] for x in ok), ".0f"),
+           f(c.get("relative_difference")), f(c.get("relative_difference_reduced_model")),
+           f"{f(a.get('relative_error_corrected'))} / {f(a.get('relative_error_uncorrected'))}",
+           f"{f(fv.get('spectral_abscissa_reduced_per_s'), '.6g')} / {f(fv.get('spectral_abscissa_full_per_s'), '.6g')}",
+           f"{f(r['design_worst_per_s'], '.4g')}, {r['verified']}"]
+    return col, {"n_dof": r["n_dof"], "design_and_check": design_and_check, "cea": (t.get("build_model") or 0.0)
+                 + (t.get("cea") or 0.0), "rss": max(x["peak_rss_mb"] for x in ok),
+                 "reduced": c.get("relative_difference_reduced_model")}
+
+
+def sec_fe(d: dict) -> tuple[str, list[str]]:
+    models = {k: d[k] for k in ("shipped", "refined_20k") if k in d} or {"shipped": d}
+    cols = {k: _fe_column(v) for k, v in models.items()}
+    cols = {k: v for k, v in cols.items() if v is not None}
+    if not cols:
+        return "No successful run.", []
+    labels = ["DOFs / real modes / reduced coordinates", "build: read, check, real modes, host CEA [s]",
+              "CEA stage: full-model checks, attachment, shapes [s]", "robust design on the reduced model [s]",
+              "every design on the full model [s]", "design + full-model verification [s]",
+              "time domain on the reduced model (2 runs x 2 designs, 50 ms) [s]", "whole run [s] (median)",
+              "peak RSS [MB]", "unstable eigenvalue: projection on the real modes vs full (relative)",
+              "unstable eigenvalue: designer's reduced model vs full", "attachment correction: error with / without",
+              "design spectral abscissa reduced / full [1/s]", "design worst case [1/s], verified"]
+    rows = [[lab] + [c[0][i] for c in cols.values()] for i, lab in enumerate(labels)]
+    head = [f"FE {v[1]['n_dof']} DOFs: CEA {v[1]['cea']:.0f} s, design + full-model verification "
+            f"{v[1]['design_and_check']:.0f} s, peak RSS {v[1]['rss']:.0f} MB, reduced-model unstable eigenvalue "
+            f"{v[1]['reduced']:.1e} relative of the full one" for v in cols.values()]
+    return ("`problems/fe_disc_brake.yaml` with placement designs off, each run in a fresh process: the shipped "
+            "model and its 20,450-DOF refinement (25 elements through the disc width).\n\n"
+            + table(["measure", *cols], rows), head)
 
 
 SECTIONS = {

@@ -31,3 +31,11 @@ design:
   uncertain:
     - {parameter: stiffness_scale, range: [0.97, 1.03], samples: 11, sampling: chebyshev}
   baselines: {enabled: false}
+# The time-domain check on the reduced model (CVODES): a 1 um pad displacement, 50 ms (340 periods
+# of the squeal), nominal and at the drift edge. Without a TMD it diverges (1e6 x after about
+# ln(1e6) / 1095 1/s = 13 ms); the design must decay.
+time_domain:
+  runs:
+    - {name: nominal, duration_s: 0.05, initial_displacement_m: {pad_n0.uy: 1.0e-6}, designs: [no_tmd, min_max_growth]}
+    - {name: soft_edge, duration_s: 0.05, set: {stiffness_scale: 0.97}, initial_displacement_m: {pad_n0.uy: 1.0e-6},
+       designs: [no_tmd, min_max_growth]}

@@ -208,3 +208,32 @@ def test_check_rejects_a_massless_dof(small):
     bad = FEModel(sp.csr_matrix(M), small.D, small.K_s, small.K_f, small.mu, small.dof_names)
     with pytest.raises(MatrixFileError, match="non-positive"):
         check(bad, {"M": "M.mtx"})
+
+
+def test_the_full_model_s_unstable_shape_makes_the_reduced_eigenvalue_exact(small):
+    # Galerkin projection on a basis that spans an eigenvector x of the full model has (lambda, x)
+    # as an exact eigenpair: V^T (lambda^2 M + lambda D + K) V y = V^T 0. With 10 of 24 modes the
+    # truncated reduced model misses the flutter eigenvalue; adding Re x and Im x recovers the dense
+    # LAPACK eigenvalue (independent method) to rounding.
+    from tmd_design.fe.host import unstable_mode_vectors
+    from tmd_design.fe.reduce import reduce
+
+    modes = real_modes(small, 1000.0, 10)
+    projected = complex_modes(small, modes)
+    vectors = unstable_mode_vectors(small, projected, 4)
+    assert len(vectors) == 1  # one flutter pair
+    ref = dense_eigenvalues(small)
+    target = max(ref, key=lambda z: z.real)
+
+    def reduced_flutter(red) -> complex:
+        n = red.M.shape[0]
+        K = red.K_s + small.mu * red.K_f
+        A = np.block([[np.zeros((n, n)), np.eye(n)], [-np.linalg.solve(red.M, K), -np.linalg.solve(red.M, red.D)]])
+        lam = np.linalg.eigvals(A)
+        return lam[np.argmin(np.abs(lam - target))]
+
+    plain = reduce(small, modes, ["q12"], True, 0)
+    enriched = reduce(small, modes, ["q12"], True, 0, vectors)
+    assert enriched.n_mode_vectors == 2
+    assert abs(reduced_flutter(plain) - target) > 1e-6 * abs(target)
+    assert abs(reduced_flutter(enriched) - target) < 1e-10 * abs(target)

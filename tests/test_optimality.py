@@ -85,3 +85,20 @@ def test_a_global_design_beaten_by_a_baseline_fails_the_run(run):
     assert not o.passed and "differential_evolution" in o.reason
     out = stage.outcome(DesignStudy((replace(first, optimality=o),)))
     assert out.failed and any("not the best design found" in m for m in out.messages)
+
+
+def test_parallel_starts_give_the_serial_answer(monkeypatch):
+    # The starts' IPOPT solves run in forked workers on hosts of PARALLEL_MIN_DOF DOFs or more;
+    # they are independent and deterministic, so every start ends where it ends in one process.
+    from tmd_design.design import optimise
+
+    host, spec = _spec("local")
+    s = setup(host, spec)
+    starts = POOR_START.repeat(3, 0) * [[1, 1, 1], [1, 1.1, 2], [1, 1.2, 4]]  # three basins' worth
+    parallel = optimise.solve_starts(s, "min_max_growth", starts, 0.0)
+    if parallel is None:
+        pytest.skip("this machine cannot fork workers (one core or no fork)")
+    serial = [s.problem.solve(s.scenarios, "min_max_growth", x0) for x0 in starts]
+    for p, q in zip(parallel, serial):
+        assert p.status == q.status and p.iterations == q.iterations
+        np.testing.assert_array_equal(p.x, q.x)

@@ -186,3 +186,13 @@ def test_schema_1_keys_name_their_schema_2_spelling(tmp_path):
     msg = error_of(GOOD + "certificates: {drift_parameter: ky_N_per_m, interval: [0.7, 1.3]}\n", tmp_path)
     assert "certificates.drift_parameter: unknown key; renamed to 'parameter' in schema 2" in msg
     assert "certificates.interval: unknown key; renamed to 'range' in schema 2" in msg
+
+
+def test_a_design_needs_an_objective(tmp_path, capsys):
+    # An empty objective list used to pass --validate and fail at run time (found by the mutation test).
+    p = tmp_path / "e.yaml"
+    p.write_text("model: {family: friction_2dof, parameters: {m_kg: 1.0, kx_N_per_m: 11.0, ky_N_per_m: 20.0,"
+                 " kc_N_per_m: 10.0, mu: 0.37}}\n"
+                 "design: {objective: [], reference_frequency_hz: 1.0, tmds: [{name: t, dof: y}]}\n")
+    assert main([str(p), "--validate"]) == 2
+    assert f"{p}:2: design.objective: expected one objective or a list of distinct ones" in capsys.readouterr().err

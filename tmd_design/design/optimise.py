@@ -15,6 +15,7 @@ converged to an already checked design reuses that check.
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import time
 from dataclasses import dataclass
 
@@ -34,6 +35,43 @@ FEASIBILITY_SLACK_PER_S = 1e-9
 SELECTION_RESOLUTION_PER_S = 1e-6
 PROBE_POINTS = 32  # winner's worst dense points probed for a lower bound before a dense check
 PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange re-solve
+
+
+# Hosts this small solve a start in well under a second: forking would cost more than it saves
+# (and the seed study's 2-DOF runs stay in one process).
+PARALLEL_MIN_DOF = 6
+_STARTS: tuple | None = None  # (setup, objective, starts, margin), set just before a fork
+
+
+def _solve_start(k: int) -> NLPSolution:
+    s, objective, x_starts, margin = _STARTS
+    return s.problem.solve(s.scenarios, objective, x_starts[k], margin_per_s=margin)
+
+
+def _can_fork() -> bool:
+    from ..executors import available_cores
+
+    return ("fork" in mp.get_all_start_methods() and available_cores() > 1
+            and not mp.current_process().daemon)
+
+
+def solve_starts(s: Setup, objective: str, x_starts: np.ndarray, margin: float) -> list[NLPSolution] | None:
+    """Every start's IPOPT solve in forked workers, one per core (None: solve them in line).
+
+    The solves are independent and deterministic, so the answers are those of a serial run; the
+    selection and every LAPACK check stay in this process, in start order.
+    """
+    global _STARTS
+    if len(x_starts) < 2 or s.host.n_dof < PARALLEL_MIN_DOF or not _can_fork():
+        return None
+    from ..executors import available_cores
+
+    _STARTS = (s, objective, x_starts, margin)
+    try:
+        with mp.get_context("fork").Pool(min(available_cores(), len(x_starts))) as pool:
+            return pool.map(_solve_start, range(len(x_starts)), chunksize=1)
+    finally:
+        _STARTS = None
 
 
 def exchange_points(v: Verification, n_tmd: int) -> np.ndarray:
@@ -159,8 +197,10 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
     best: _Candidate | None = None
     cands: list[_Candidate] = []
     width = s.space.upper - s.space.lower + 1e-300
+    # a witness stops at the first feasible start, so its starts run one after the other
+    solved = None if witness else solve_starts(s, objective, x_starts, margin)
     for k, x0 in progress(enumerate(x_starts), f"multi-start {objective}", options, total=len(x_starts)):
-        sol = s.problem.solve(s.scenarios, objective, x0, margin_per_s=margin)
+        sol = solved[k] if solved else s.problem.solve(s.scenarios, objective, x0, margin_per_s=margin)
         clock.ipopt += sol.time_s
         c = _Candidate(s, sol, clock)
         # Starts that converge to an already verified design reuse its verification.

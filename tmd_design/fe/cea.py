@@ -42,7 +42,10 @@ def real_modes(model: FEModel, max_frequency_hz: float, max_modes: int) -> RealM
     else:
         k = int(min(max_modes, n - 2))
         shift = -(2 * np.pi * 0.01 * max_frequency_hz) ** 2
-        w2, V = sla.eigsh(model.K_s.tocsc(), k=k, M=model.M.tocsc(), sigma=shift, which="LM")
+        # a fixed start vector: ARPACK's random one makes the basis, and so the designer's path,
+        # differ between runs at the 1e-9 level
+        w2, V = sla.eigsh(model.K_s.tocsc(), k=k, M=model.M.tocsc(), sigma=shift, which="LM",
+                          v0=np.ones(n) / np.sqrt(n))
         order = np.argsort(w2)
         w2, V = w2[order], V[:, order]
     f = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
@@ -119,12 +122,20 @@ def check_mode(model: FEModel, mode: ComplexMode, mu: float | None = None) -> Mo
 
 
 def full_eigenvalue(M, D, K, lam: complex) -> tuple[complex | None, float | None, str]:
+    """The full model's eigenvalue nearest ``lam`` and its relative distance from it (see
+    :func:`full_eigenpair`; message instead when the solve fails)."""
+    full, _, diff, msg = full_eigenpair(M, D, K, lam)
+    return full, diff, msg
+
+
+def full_eigenpair(M, D, K, lam: complex, vectors: bool = False
+                   ) -> tuple[complex | None, np.ndarray | None, float | None, str]:
     """The eigenvalue of the full pencil A z = lambda B z (A = [[0, I], [-K, -D]], B = diag(I, M))
     nearest ``lam``, by ARPACK shift-invert. (A - sigma B)^-1 is applied exactly through the n x n
     factorisation of Q = K + sigma D + sigma^2 M (for r = [r1; r2]: x = -Q^-1 (r2 + (D + sigma M) r1),
     v = r1 + sigma x): on a 16k-DOF model 0.7 s instead of 33 s for an LU of the 2n pencil. The
     symmetric-pattern ordering without pivoting suits these matrices; the caller's residual check
-    would expose a bad factorisation."""
+    would expose a bad factorisation. With ``vectors`` also the eigenvector's displacement part x."""
     n = M.shape[0]
     sigma = complex(lam)
     try:
@@ -141,12 +152,14 @@ def full_eigenvalue(M, D, K, lam: complex) -> tuple[complex | None, float | None
         A = sp.bmat([[None, I], [-K, -D]], format="csr").astype(complex)
         B = sp.block_diag([I, M], format="csr").astype(complex)
         op = sla.LinearOperator((2 * n, 2 * n), matvec=opinv, dtype=complex)
-        vals = sla.eigs(A, k=1, M=B, sigma=sigma, OPinv=op, which="LM", return_eigenvectors=False, tol=1e-12,
-                        v0=np.ones(2 * n, dtype=complex))
+        out = sla.eigs(A, k=1, M=B, sigma=sigma, OPinv=op, which="LM", return_eigenvectors=vectors, tol=1e-12,
+                       v0=np.ones(2 * n, dtype=complex))
     except Exception as exc:  # noqa: BLE001 - a singular shift or ARPACK non-convergence is reported
-        return None, None, f"full sparse eigensolve failed: {type(exc).__name__}"
+        return None, None, None, f"full sparse eigensolve failed: {type(exc).__name__}"
+    vals, vecs = out if vectors else (out, None)
     full = complex(vals[0])
-    return full, float(abs(full - lam) / abs(full)), ""
+    x = None if vecs is None else np.asarray(vecs[:n, 0])  # the displacement part of z = [x; lambda x]
+    return full, x, float(abs(full - lam) / abs(full)), ""
 
 
 def mode_table(modes: list[ComplexMode], unstable_only: bool = False) -> list[dict]:

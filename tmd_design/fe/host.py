@@ -11,7 +11,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..models import SymbolicModel
-from .cea import ComplexMode, RealModes, complex_modes, real_modes
+from .cea import ComplexMode, RealModes, complex_modes, full_eigenpair, real_modes
 from .io import MatrixFileError, read_coordinates, read_matrix, read_names
 from .model import FEModel, aligned, check
 from .reduce import Reduction, modal_mass, reduce, reduced_host
@@ -31,10 +31,11 @@ class FEHost:
     read_time_s: float = 0.0
     modes_time_s: float = 0.0
     friction_vectors: int = 0
+    mode_vectors: tuple[np.ndarray, ...] = field(default=(), repr=False)
 
     def reduced_for(self, dofs: Sequence[str]) -> SymbolicModel:
         """A reduced host with static attachment modes at ``dofs`` (placement candidates)."""
-        red = reduce(self.model, self.modes, list(dofs), True, self.friction_vectors)
+        red = reduce(self.model, self.modes, list(dofs), True, self.friction_vectors, self.mode_vectors)
         return reduced_host(self.model, red, {d: modal_mass(self.model, self.target.shape, d) for d in dofs})
 
 
@@ -84,11 +85,25 @@ def build_fe_host(spec, base_dir: Path, attachment_dofs: Sequence[str]) -> FEHos
     host_modes = tuple(complex_modes(model, modes))
     target = _target(host_modes, spec.reference_frequency_hz)
     dofs = list(dict.fromkeys(attachment_dofs))
-    red = reduce(model, modes, dofs, True, r.friction_vectors)
+    vectors = unstable_mode_vectors(model, host_modes, r.unstable_mode_vectors)
+    red = reduce(model, modes, dofs, True, r.friction_vectors, vectors)
     masses = {d: modal_mass(model, target.shape, d) for d in dofs}
     host = reduced_host(model, red, masses)
     return FEHost(model, modes, host_modes, target, red, host, paths, t1 - t0, time.perf_counter() - t1,
-                  r.friction_vectors)
+                  r.friction_vectors, vectors)
+
+
+def unstable_mode_vectors(model: FEModel, modes: Sequence[ComplexMode], count: int) -> tuple[np.ndarray, ...]:
+    """The full model's complex shapes of the ``count`` least stable unstable projected modes (one
+    sparse shift-invert solve each, shifted at the projected eigenvalue); a failed solve adds none."""
+    unstable = sorted((m for m in modes if m.unstable), key=lambda m: -m.growth_rate_per_s)[:count]
+    K, D = model.stiffness(), model.damping()
+    out = []
+    for m in unstable:
+        _, x, _, msg = full_eigenpair(model.M, D, K, m.eigenvalue, vectors=True)
+        if x is not None and not msg:
+            out.append(x)
+    return tuple(out)
 
 
 def _target(modes: Sequence[ComplexMode], f_ref_hz: float) -> ComplexMode:

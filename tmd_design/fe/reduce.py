@@ -41,6 +41,7 @@ class Reduction:
     n_modes: int
     attachment_dofs: tuple[str, ...]
     n_friction_vectors: int = 0
+    n_mode_vectors: int = 0
 
 
 def _augment(B: np.ndarray, X: np.ndarray, M, keep: int | None = None) -> np.ndarray:
@@ -59,7 +60,7 @@ def _augment(B: np.ndarray, X: np.ndarray, M, keep: int | None = None) -> np.nda
 
 
 def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = (), correction: bool = True,
-           friction_vectors: int = 0) -> Reduction:
+           friction_vectors: int = 0, mode_vectors: Sequence[np.ndarray] = ()) -> Reduction:
     """Project ``model`` on the modes (+ static attachment modes when ``correction``), in coordinates
     where every attachment DOF is itself a coordinate (the last ``len(attachment_dofs)``).
 
@@ -71,6 +72,11 @@ def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = ()
     e.g. when every mode is kept), so the basis stays well conditioned; then x_j = row_j(B) z is
     made a coordinate by splitting span(B) into the null space of those rows and the combination
     with unit value at each attachment DOF.
+
+    ``mode_vectors``: complex shapes of the full model (its unstable modes, from a sparse
+    eigensolve); their real and imaginary parts join the basis, and a Galerkin projection on a basis
+    that spans an eigenvector has that eigenvalue exactly (the truncation error of the unstable
+    eigenvalue drops from 5e-6 to rounding on the shipped disc model).
     """
     import scipy.linalg as la
 
@@ -84,6 +90,10 @@ def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = ()
     if friction_vectors and model.K_f.nnz:
         B = _augment(B, lu.solve(model.K_f @ Phi), model.M, friction_vectors)
     n_friction = B.shape[1] - Phi.shape[1]
+    if len(mode_vectors):
+        X = np.column_stack([np.column_stack([v.real, v.imag]) for v in mode_vectors])
+        B = _augment(B, X, model.M)
+    n_vectors = B.shape[1] - Phi.shape[1] - n_friction
     if correction and idx:
         E = sp.csc_matrix((np.ones(len(idx)), (idx, range(len(idx)))), shape=(model.n_dof, len(idx)))
         B = _augment(B, lu.solve(E.toarray()), model.M)
@@ -99,7 +109,7 @@ def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = ()
     def proj(A):
         return None if A is None else T.T @ (A @ T)
     return Reduction(T, proj(model.M), proj(model.D), proj(model.K_s), proj(model.K_f), proj(model.D_f), names,
-                     Phi.shape[1], tuple(attachment_dofs) if correction else (), n_friction)
+                     Phi.shape[1], tuple(attachment_dofs) if correction else (), n_friction, n_vectors)
 
 
 def reduced_host(model: FEModel, red: Reduction, reference_masses: dict[str, float]) -> SymbolicModel:
@@ -108,6 +118,8 @@ def reduced_host(model: FEModel, red: Reduction, reference_masses: dict[str, flo
     return host.with_reference_masses(reference_masses,
                                       f"FE model of {model.n_dof} DOFs reduced to {red.n_modes} real modes"
                                       + (f" + {red.n_friction_vectors} friction vectors" if red.n_friction_vectors else "")
+                                      + (f" + {red.n_mode_vectors} vectors of the full model's unstable modes"
+                                         if red.n_mode_vectors else "")
                                       + (f" + static attachment modes at {', '.join(red.attachment_dofs)}"
                                          if red.attachment_dofs else ""))
 

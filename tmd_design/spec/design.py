@@ -146,6 +146,14 @@ class DesignSpec(Strict):
     def objectives(self) -> tuple[str, ...]:
         return (self.objective,) if isinstance(self.objective, str) else tuple(self.objective)
 
+    @field_validator("objective")
+    @classmethod
+    def _some_objective(cls, v):
+        if not isinstance(v, str) and (not v or len(set(v)) != len(v)):
+            raise ValueError(f"expected one objective or a list of distinct ones "
+                             f"(min_max_growth, min_mass); found {list(v)}")
+        return v
+
     @field_validator("tmds")
     @classmethod
     def _unique_tmds(cls, v: tuple[TMDBoundsSpec, ...]) -> tuple[TMDBoundsSpec, ...]:

@@ -110,6 +110,9 @@ class FEReduction(Strict):
     max_modes: Annotated[int, Field(ge=2, le=2000)] = 200
     # static responses to the modes' friction forces added to the basis (0: modes only)
     friction_vectors: Annotated[int, Field(ge=0, le=100)] = 5
+    # the full model's own complex shapes (real and imaginary parts) of up to this many unstable
+    # modes added to the basis, so the reduced model has those eigenvalues exactly (0: none)
+    unstable_mode_vectors: Annotated[int, Field(ge=0, le=20)] = 4
 
 
 class FEPlacement(Strict):

@@ -115,7 +115,8 @@ def design_aliases(problem: Problem) -> dict[str, str]:
     design and the legacy ``seed_tmd`` for ``reference_tmd`` (with a design section)."""
     if problem.design is None:
         return {}
-    return {"optimised": problem.design.objectives[0], "seed_tmd": "reference_tmd"}
+    primary = {"optimised": problem.design.objectives[0]} if problem.design.objectives else {}
+    return {**primary, "seed_tmd": "reference_tmd"}
 
 
 def reference_errors(problem: Problem) -> list[tuple[tuple, str]]:

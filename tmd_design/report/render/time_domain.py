@@ -175,11 +175,34 @@ def _shade_unstable(ax, t: np.ndarray, sigma: np.ndarray, label: str | None = "f
                         step="mid", label=label)
 
 
-def _response_axes(run) -> tuple[list, object]:
-    """A new figure: one time axis per DOF, the amplitude and each extra signal (left), the phase
-    portrait (right, full height)."""
+MAX_DRAWN_DOFS = 8
+
+
+def _dof_label(name: str) -> str:
+    # a reduced FE host's generalised coordinates (mass-normalised modes) are not displacements
+    return f"{name} [m kg^0.5]" if re.fullmatch(r"mode\d+", name) else f"{name} [m]"
+
+
+def drawn_dofs(run) -> list[int]:
+    """The DOFs a response figure draws: all up to ``MAX_DRAWN_DOFS``; on larger hosts (an FE
+    model's modal coordinates) the envelope DOF and the largest peaks, in DOF order."""
     tr = run.trajectory
-    rows = len(tr.dof_names) + 1 + len(tr.extra)
+    n = len(tr.dof_names)
+    if n <= MAX_DRAWN_DOFS:
+        return list(range(n))
+    keep = {tr.dof_names.index(run.envelope_dof)} if run.envelope_dof in tr.dof_names else set()
+    for i in np.argsort(-np.abs(tr.q).max(axis=0)):
+        if len(keep) >= MAX_DRAWN_DOFS:
+            break
+        keep.add(int(i))
+    return sorted(keep)
+
+
+def _response_axes(run) -> tuple[list, object]:
+    """A new figure: one time axis per drawn DOF, the amplitude and each extra signal (left), the
+    phase portrait (right, full height)."""
+    tr = run.trajectory
+    rows = len(drawn_dofs(run)) + 1 + len(tr.extra)
     with mpl.rc_context(STYLE):
         fig = Figure(figsize=(12, 2.4 * rows * 0.75 + 1.5), layout="constrained")
         gs = fig.add_gridspec(rows, 3)
@@ -227,8 +250,9 @@ def draw_phase_portrait(run, ax=None):
     tr = run.trajectory
     if "x" in tr.dof_names and "y" in tr.dof_names:
         ix, iy = tr.dof_names.index("x"), tr.dof_names.index("y")
-    else:
-        ix, iy = 0, min(1, len(tr.dof_names) - 1)
+    else:  # the first two drawn DOFs (on a large host: those with the largest peaks)
+        shown = drawn_dofs(run)
+        ix, iy = shown[0], shown[min(1, len(shown) - 1)]
     # Only while the motion is visible on the portrait's scale: a decayed tail thinned to a few
     # thousand points would alias into zig-zags about the origin.
     visible = np.flatnonzero(run.amplitude_ratio >= PORTRAIT_FLOOR * np.max(run.amplitude_ratio))
@@ -239,8 +263,8 @@ def draw_phase_portrait(run, ax=None):
         ax.set_title(f"phase portrait (t <= {tr.t_s[end - 1]:.3g} s)")
     else:
         ax.set_title("phase portrait")
-    ax.set_xlabel(f"{tr.dof_names[ix]} [m]")
-    ax.set_ylabel(f"{tr.dof_names[iy]} [m]")
+    ax.set_xlabel(_dof_label(tr.dof_names[ix]))
+    ax.set_ylabel(_dof_label(tr.dof_names[iy]))
     ax.set_aspect("equal", adjustable="datalim")
     # few ticks in scientific notation: millimetre amplitudes written out overlap each other
     for axis in (ax.xaxis, ax.yaxis):
@@ -253,17 +277,19 @@ def draw_response(run, axes=None):
     """Every DOF against time, the amplitude on a log axis, the extra signals (parameter histories,
     coupling angle) and the phase portrait.
 
-    ``axes``: (time axes, one per DOF + amplitude + extra signal, phase-portrait axis); None draws
+    ``axes``: (time axes, one per drawn DOF (:func:`drawn_dofs`) + amplitude + extra signal,
+    phase-portrait axis); None draws
     on a new figure. Returns the figure.
     """
     time_axes, ax_portrait = _response_axes(run) if axes is None else axes
     tr = run.trajectory
-    n = len(tr.dof_names)
-    for i, d in enumerate(tr.dof_names):
-        ax = time_axes[i]
+    shown = drawn_dofs(run)
+    n = len(shown)
+    for ax, i in zip(time_axes, shown):
+        d = tr.dof_names[i]
         tt, qq = _envelope(tr.t_s, tr.q[:, i])
         ax.plot(tt, qq, lw=0.6)
-        ax.set_ylabel(f"{d} [m]")
+        ax.set_ylabel(_dof_label(d))
         ax.axhline(0, color="k", lw=0.4)
         if tr.diverged:
             ax.axvline(tr.divergence_time_s, color="r", ls="--", lw=0.8)
@@ -275,7 +301,8 @@ def draw_response(run, axes=None):
     time_axes[-1].set_xlabel("t [s]")
     draw_phase_portrait(run, ax_portrait)
     fig = ax_portrait.figure
-    fig.suptitle(f"{run.scenario} / {run.design}: {headline(run)}", fontsize=10)
+    more = "" if n == len(tr.dof_names) else f"\n{n} of {len(tr.dof_names)} DOFs drawn (largest peaks); data/ has all"
+    fig.suptitle(f"{run.scenario} / {run.design}: {headline(run)}{more}", fontsize=10)
     return fig
 
 
