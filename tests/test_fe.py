@@ -237,3 +237,29 @@ def test_the_full_model_s_unstable_shape_makes_the_reduced_eigenvalue_exact(smal
     assert enriched.n_mode_vectors == 2
     assert abs(reduced_flutter(plain) - target) > 1e-6 * abs(target)
     assert abs(reduced_flutter(enriched) - target) < 1e-10 * abs(target)
+
+
+def test_modal_damping_is_the_dense_low_rank_term_on_every_path(small):
+    # Modal damping zeta on the kept modes is D + M Phi diag(2 zeta w) Phi^T M. Reference: dense
+    # LAPACK eigenvalues of the model with that D formed densely (independent of the low-rank code
+    # paths: the projection, the Woodbury shift-invert solve and the residual check).
+    from tmd_design.fe.cea import full_eigenvalue
+    from tmd_design.fe.host import with_modal_damping
+
+    modes = real_modes(small, 1e9, N)
+    damped = with_modal_damping(small, modes, 0.02)
+    Phi, w = modes.shapes, 2 * np.pi * modes.frequencies_hz
+    M, K = small.M.toarray(), small.stiffness().toarray()
+    D = small.D.toarray() + M @ Phi @ np.diag(2 * 0.02 * w) @ Phi.T @ M
+    A = np.block([[np.zeros((N, N)), np.eye(N)], [-np.linalg.solve(M, K), -np.linalg.solve(M, D)]])
+    ref = np.linalg.eigvals(A)
+    projected = complex_modes(damped, modes)
+    for m in projected:  # every mode kept: the projection is exact
+        assert np.min(np.abs(ref - m.eigenvalue)) <= 1e-9 * abs(m.eigenvalue)
+    lam = max(projected, key=lambda m: m.growth_rate_per_s).eigenvalue
+    full, diff, msg = full_eigenvalue(damped.M, damped.damping(), damped.stiffness(), lam + 1.0, damped.damping_low_rank)
+    assert not msg and full == pytest.approx(ref[np.argmin(np.abs(ref - lam))], rel=1e-9)
+    assert check_mode(damped, max(projected, key=lambda m: m.growth_rate_per_s)).relative_residual < 1e-9
+    # and the damping lowers the growth rate of the flutter mode (zeta w = 0.02 x 1900 rad/s = 38 1/s)
+    bare = max(complex_modes(small, modes), key=lambda m: m.growth_rate_per_s)
+    assert lam.real < bare.growth_rate_per_s - 10.0

@@ -86,8 +86,7 @@ def complex_modes(model: FEModel, modes: RealModes, mu: float | None = None, n_d
     """Complex eigenvalues of the system projected on ``modes``, one per conjugate pair."""
     Phi = modes.shapes
     K = model.stiffness(mu)
-    D = model.damping(mu)
-    Kr, Dr = Phi.T @ (K @ Phi), Phi.T @ (D @ Phi)
+    Kr, Dr = Phi.T @ (K @ Phi), model.projected_damping(Phi, mu)
     Mr = Phi.T @ (model.M @ Phi)
     m = Phi.shape[1]
     Minv = np.linalg.inv(Mr)
@@ -114,42 +113,59 @@ def check_mode(model: FEModel, mode: ComplexMode, mu: float | None = None) -> Mo
     """Residual of the projected mode on the full model and the full sparse eigenvalue near it."""
     lam, x = mode.eigenvalue, mode.shape
     K, D, M = model.stiffness(mu), model.damping(mu), model.M
-    r = lam**2 * (M @ x) + lam * (D @ x) + K @ x
-    scale = abs(lam) ** 2 * np.linalg.norm(M @ x) + abs(lam) * np.linalg.norm(D @ x) + np.linalg.norm(K @ x)
+    Dx = model.damping_times(x, mu)
+    r = lam**2 * (M @ x) + lam * Dx + K @ x
+    scale = abs(lam) ** 2 * np.linalg.norm(M @ x) + abs(lam) * np.linalg.norm(Dx) + np.linalg.norm(K @ x)
     residual = float(np.linalg.norm(r) / scale) if scale else float("nan")
-    full, diff, msg = full_eigenvalue(M, D, K, lam)
+    full, diff, msg = full_eigenvalue(M, D, K, lam, model.damping_low_rank)
     return ModeCheck(mode.index, lam, full, diff, residual, msg)
 
 
-def full_eigenvalue(M, D, K, lam: complex) -> tuple[complex | None, float | None, str]:
+def full_eigenvalue(M, D, K, lam: complex, low_rank=None) -> tuple[complex | None, float | None, str]:
     """The full model's eigenvalue nearest ``lam`` and its relative distance from it (see
     :func:`full_eigenpair`; message instead when the solve fails)."""
-    full, _, diff, msg = full_eigenpair(M, D, K, lam)
+    full, _, diff, msg = full_eigenpair(M, D, K, lam, low_rank=low_rank)
     return full, diff, msg
 
 
-def full_eigenpair(M, D, K, lam: complex, vectors: bool = False
+def full_eigenpair(M, D, K, lam: complex, vectors: bool = False, low_rank=None
                    ) -> tuple[complex | None, np.ndarray | None, float | None, str]:
     """The eigenvalue of the full pencil A z = lambda B z (A = [[0, I], [-K, -D]], B = diag(I, M))
     nearest ``lam``, by ARPACK shift-invert. (A - sigma B)^-1 is applied exactly through the n x n
     factorisation of Q = K + sigma D + sigma^2 M (for r = [r1; r2]: x = -Q^-1 (r2 + (D + sigma M) r1),
     v = r1 + sigma x): on a 16k-DOF model 0.7 s instead of 33 s for an LU of the 2n pencil. The
     symmetric-pattern ordering without pivoting suits these matrices; the caller's residual check
-    would expose a bad factorisation. With ``vectors`` also the eigenvector's displacement part x."""
+    would expose a bad factorisation. With ``vectors`` also the eigenvector's displacement part x.
+    ``low_rank`` (U, c): a damping term U diag(c) U^T beside the sparse D (modal damping), applied by
+    the Woodbury identity so nothing dense of size n x n is formed."""
     n = M.shape[0]
     sigma = complex(lam)
     try:
         Q = (K + sigma * D + sigma**2 * M).astype(complex).tocsc()
         lu = sla.splu(Q, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options=dict(SymmetricMode=True))
         DsM = (D + sigma * M).astype(complex).tocsr()
+        U, c = low_rank if low_rank is not None else (np.zeros((n, 0)), np.zeros(0))
+        if c.size:  # Q + sigma U C U^T: Woodbury with the small capacitance matrix
+            QiU = np.column_stack([lu.solve(U[:, j].astype(complex)) for j in range(U.shape[1])])
+            cap = np.linalg.inv(np.diag(1.0 / (sigma * c)) + U.T @ QiU)
+
+        def solve(b):
+            y = lu.solve(b)
+            return y - QiU @ (cap @ (U.T @ y)) if c.size else y
+
+        def lowrank_times(v):
+            return U @ (c * (U.T @ v)) if c.size else 0.0
 
         def opinv(r):
             r = np.asarray(r).ravel()
-            x = -lu.solve(r[n:] + DsM @ r[:n])
-            return np.concatenate([x, r[:n] + sigma * x])
+            r1 = r[:n]
+            x = -solve(r[n:] + DsM @ r1 + lowrank_times(r1))
+            return np.concatenate([x, r1 + sigma * x])
 
         I = sp.identity(n, format="csr")
-        A = sp.bmat([[None, I], [-K, -D]], format="csr").astype(complex)
+        A_sparse = sp.bmat([[None, I], [-K, -D]], format="csr").astype(complex)
+        A = sla.LinearOperator((2 * n, 2 * n), dtype=complex, matvec=lambda v: A_sparse @ np.ravel(v) - np.concatenate(
+            [np.zeros(n, complex), lowrank_times(np.ravel(v)[n:])])) if c.size else A_sparse
         B = sp.block_diag([I, M], format="csr").astype(complex)
         op = sla.LinearOperator((2 * n, 2 * n), matvec=opinv, dtype=complex)
         out = sla.eigs(A, k=1, M=B, sigma=sigma, OPinv=op, which="LM", return_eigenvectors=vectors, tol=1e-12,

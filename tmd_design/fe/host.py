@@ -3,6 +3,7 @@ designer and every other stage work on."""
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -82,6 +83,7 @@ def build_fe_host(spec, base_dir: Path, attachment_dofs: Sequence[str]) -> FEHos
     if modes.frequencies_hz.size < 2:
         raise MatrixFileError(f"only {modes.frequencies_hz.size} real mode(s) below {r.max_frequency_hz:g} Hz; "
                               "raise reduction.max_frequency_hz")
+    model = with_modal_damping(model, modes, spec.damping.modal_damping_ratio)
     host_modes = tuple(complex_modes(model, modes))
     target = _target(host_modes, spec.reference_frequency_hz)
     dofs = list(dict.fromkeys(attachment_dofs))
@@ -93,6 +95,17 @@ def build_fe_host(spec, base_dir: Path, attachment_dofs: Sequence[str]) -> FEHos
                   r.friction_vectors, vectors)
 
 
+def with_modal_damping(model: FEModel, modes: RealModes, zeta: float) -> FEModel:
+    """The model with modal damping ``zeta`` on every kept elastic mode: D += M Phi diag(2 zeta
+    omega) Phi^T M for mass-normalised Phi, kept as a low-rank term (rigid-body modes get none)."""
+    if zeta <= 0:
+        return model
+    w = 2 * np.pi * modes.frequencies_hz
+    keep = w > 0
+    U = model.M @ modes.shapes[:, keep]
+    return dataclasses.replace(model, damping_low_rank=(np.asarray(U), 2 * zeta * w[keep]))
+
+
 def unstable_mode_vectors(model: FEModel, modes: Sequence[ComplexMode], count: int) -> tuple[np.ndarray, ...]:
     """The full model's complex shapes of the ``count`` least stable unstable projected modes (one
     sparse shift-invert solve each, shifted at the projected eigenvalue); a failed solve adds none."""
@@ -100,7 +113,7 @@ def unstable_mode_vectors(model: FEModel, modes: Sequence[ComplexMode], count: i
     K, D = model.stiffness(), model.damping()
     out = []
     for m in unstable:
-        _, x, _, msg = full_eigenpair(model.M, D, K, m.eigenvalue, vectors=True)
+        _, x, _, msg = full_eigenpair(model.M, D, K, m.eigenvalue, vectors=True, low_rank=model.damping_low_rank)
         if x is not None and not msg:
             out.append(x)
     return tuple(out)

@@ -30,6 +30,20 @@ class FEModel:
     dof_names: tuple[str, ...]
     D_f: sp.csr_matrix | None = field(default=None, repr=False)
     coordinates: np.ndarray | None = field(default=None, repr=False)
+    # modal damping as a low-rank term U diag(c) U^T of the damping (U = M Phi, c = 2 zeta omega)
+    damping_low_rank: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+
+    def damping_times(self, X: np.ndarray, mu: float | None = None) -> np.ndarray:
+        """The whole damping (sparse part and low-rank term) times ``X``."""
+        out = self.damping(mu) @ X
+        if self.damping_low_rank is not None:
+            U, c = self.damping_low_rank
+            out = out + U @ (c[:, None] * (U.T @ X) if np.ndim(X) == 2 else c * (U.T @ X))
+        return out
+
+    def projected_damping(self, T: np.ndarray, mu: float | None = None) -> np.ndarray:
+        """T^T D T of the whole damping."""
+        return T.T @ self.damping_times(T, mu)
 
     @property
     def n_dof(self) -> int:
@@ -52,6 +66,7 @@ class FEModel:
         def pad(A):
             return sp.bmat([[A, None], [None, sp.csc_matrix((a, a))]], format="csc")
 
+        # (the modal-damping low-rank term, if any, is returned by padded_low_rank, not in D)
         M = pad(self.M) + sp.csc_matrix(([t[1] for t in tmds], (range(n, N), range(n, N))), shape=(N, N))
         D, K = pad(self.damping()), pad(self.stiffness(stiffness_scale=stiffness_scale))
         for i, (dof, _, k, d) in enumerate(tmds):
@@ -59,6 +74,13 @@ class FEModel:
             D = D + d * (v @ v.T)
             K = K + k * (v @ v.T)
         return M.tocsc(), D.tocsc(), K.tocsc()
+
+    def padded_low_rank(self, extra: int) -> tuple[np.ndarray, np.ndarray] | None:
+        """The damping's low-rank term on a model with ``extra`` DOFs appended (TMDs)."""
+        if self.damping_low_rank is None:
+            return None
+        U, c = self.damping_low_rank
+        return np.vstack([U, np.zeros((extra, U.shape[1]))]), c
 
     def index(self, dof: str) -> int:
         try:

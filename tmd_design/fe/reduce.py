@@ -108,7 +108,9 @@ def reduce(model: FEModel, modes: RealModes, attachment_dofs: Sequence[str] = ()
 
     def proj(A):
         return None if A is None else T.T @ (A @ T)
-    return Reduction(T, proj(model.M), proj(model.D), proj(model.K_s), proj(model.K_f), proj(model.D_f), names,
+    # the damping's low-rank (modal) term is friction-free, so it joins D, not D_f
+    return Reduction(T, proj(model.M), model.projected_damping(T, 0.0), proj(model.K_s), proj(model.K_f),
+                     proj(model.D_f), names,
                      Phi.shape[1], tuple(attachment_dofs) if correction else (), n_friction, n_vectors)
 
 
@@ -159,7 +161,7 @@ def attachment_error(model: FEModel, modes: RealModes, dof: str, m_kg: float, k_
         D = red.D + (model.mu * red.D_f if red.D_f is not None else 0.0)
         lam[corr] = _nearest(_with_tmd_dense(red.M, D, K, row, m_kg, k_N_per_m, d_N_s_per_m), target)
     Mf, Df, Kf = model.with_tmds([(dof, m_kg, k_N_per_m, d_N_s_per_m)])
-    full, _, _ = full_eigenvalue(Mf, Df, Kf, lam[True])
+    full, _, _ = full_eigenvalue(Mf, Df, Kf, lam[True], model.padded_low_rank(1))
     def err(v):
         return None if full is None else float(abs(v - full) / abs(full))
     return AttachmentError(dof, full, lam[True], lam[False], err(lam[True]), err(lam[False]))

@@ -162,7 +162,7 @@ def run_verification(spec, ctx: Context) -> FEVerification:
             M, D, K = fe.model.with_tmds([(t.dof, t.m_kg, t.k_N_per_m, t.d_N_s_per_m) for t in design.tmds], s)
             rows = []
             for l in top:
-                full, diff, msg = full_eigenvalue(M, D, K, complex(l))
+                full, diff, msg = full_eigenvalue(M, D, K, complex(l), fe.model.padded_low_rank(len(design.tmds)))
                 rows.append({"eigenvalue_reduced": complex(l), "eigenvalue_full": full, "relative_difference": diff,
                              "frequency_hz": abs(l.imag) / (2 * np.pi), "message": msg})
             sa_red = float(top[0].real)

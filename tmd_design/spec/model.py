@@ -95,12 +95,15 @@ class FEFiles(Strict):
 
 
 class FEDamping(Strict):
-    """Damping added to the file's D: Rayleigh alpha M + beta K_s, and structural (hysteretic) damping
-    as the equivalent viscous eta / omega_ref K_s at the reference frequency."""
+    """Damping added to the file's D: Rayleigh alpha M + beta K_s, structural (hysteretic) damping
+    as the equivalent viscous eta / omega_ref K_s at the reference frequency, and modal damping: a
+    ratio zeta on every kept real mode, D += M Phi diag(2 zeta omega) Phi^T M (a low-rank term, as a
+    CEA code applies modal damping in the modal subspace)."""
 
     rayleigh_alpha_per_s: NonNegative = 0.0
     rayleigh_beta_s: NonNegative = 0.0
     structural_loss_factor: NonNegative = 0.0
+    modal_damping_ratio: Annotated[float, Field(ge=0.0, le=1.0)] = 0.0
 
 
 class FEReduction(Strict):
