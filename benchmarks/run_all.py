@@ -39,6 +39,9 @@ BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
     "certificates": ("bench_certificates.py", ["--repeats", "5"], ["--repeats", "1", "--no-lmi"], 900),
     "monte_carlo": ("bench_monte_carlo.py", ["--repeats", "3"], ["--repeats", "1", "--samples", "20000"], 900),
     "designer_scaling": ("bench_designer_scaling.py", [], ["--quick"], 6 * 3600),
+    "designer_scaling_parallel": ("bench_designer_scaling.py", ["--sizes", "2", "4", "8", "16", "32", "--sizes-3",
+                                                                "--crossover", "--repeats", "1", "--timeout", "300"],
+                                  ["--quick"], 3600),
     "fuzz_inputs": ("fuzz_inputs.py", [], ["--per-problem", "20"], 900),
     "fe": ("bench_fe.py", ["--repeats", "2"], ["--repeats", "1"], 3600),
 }
@@ -384,6 +387,13 @@ def sec_fe(d: dict) -> tuple[str, list[str]]:
             + table(["measure", *cols], rows), head)
 
 
+def sec_designer_scaling_parallel(d: dict) -> tuple[str, list[str]]:
+    txt, heads = sec_designer_scaling(d)
+    return ("The one-TMD rows of section 8 again after the designer's multistart IPOPT solves moved to forked "
+            "workers (hosts of 6 DOFs or more; the answers are those of a serial run, tested), one repeat each, "
+            "on a machine running nothing else.\n\n" + txt, [f"(parallel starts) {h}" for h in heads])
+
+
 SECTIONS = {
     "design_baselines": ("1. Robust design on the shipped brake-moan problem", sec_design_baselines),
     "design": ("1b. Designer vs DE and grids on both calibrated hosts (bench_design.py)", sec_design),
@@ -394,6 +404,7 @@ SECTIONS = {
     "certificates": ("6. Stability certificates", sec_certificates),
     "monte_carlo": ("7. Monte Carlo executors", sec_monte_carlo),
     "designer_scaling": ("8. The designer against strong contenders on large hosts", sec_designer_scaling),
+    "designer_scaling_parallel": ("8b. The designer with its starts in parallel (one TMD)", sec_designer_scaling_parallel),
     "fuzz_inputs": ("9. Malformed inputs", sec_fuzz_inputs),
     "fe": ("10. Finite-element model (CEA, design, full-model verification)", sec_fe),
 }

@@ -41,14 +41,14 @@ studies:
     range: [0.7, 1.3]
     points: 601
   - kind: sweep
-    name: drift_seed_tmd
+    name: drift_reference_tmd
     description: Robustness sweep with the seed's 5 % / 10 % TMD tuned to 260 Hz (the seed's green curve; residual instability above about 1.1).
     tmds: [{name: tmd1, dof: y, mass_ratio: 0.05, tuning_ratio: 1.0, damping_ratio: 0.1, reference_frequency_hz: 260.0}]
     parameter: ky_drift
     range: [0.7, 1.3]
     points: 601
   - kind: monte_carlo
-    name: scatter_seed_tmd
+    name: scatter_reference_tmd
     description: >
       Probability of instability with the seed's 5 % / 10 % TMD under scatter: drift factor uniform
       on [0.7, 1.3], friction normal (mean 0.1588, std 0.01), TMD tuning ratio normal (1, 0.02),

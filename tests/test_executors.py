@@ -147,3 +147,20 @@ def test_monte_carlo_is_identical_on_every_executor(moan_space, executors, clust
         for a, b in zip(r.designs, ref.designs):
             assert np.array_equal(a.spectral_abscissa_per_s, b.spectral_abscissa_per_s), name
     assert ref.design("no TMD").n_valid == 3000
+
+
+def test_forked_calls_return_in_order_and_raise_as_in_line():
+    # The fork helpers promise the in-line answers: order kept, an exception raised in the parent.
+    from tmd_design.forking import Background, fork_map
+
+    assert fork_map([lambda k=k: k * k for k in range(5)]) == [0, 1, 4, 9, 16]
+    job = Background(lambda: {"value": np.arange(3).sum()})
+    assert job.result() == {"value": 3} and job.result() == {"value": 3}  # taken twice: the same answer
+
+    def fails():
+        raise ValueError("bad scenario")
+
+    with pytest.raises(ValueError, match="bad scenario"):
+        Background(fails).result()
+    with pytest.raises(ValueError, match="bad scenario"):
+        fork_map([lambda: 1, fails])

@@ -15,12 +15,13 @@ converged to an already checked design reuses that check.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import time
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
+from ..forking import can_fork, fork_map
 from ..progress import RunOptions, progress, status
 from ..spec.design import DesignSpec
 from .formulation import NLPSolution
@@ -40,19 +41,6 @@ PROBE_POINTS_EXCHANGE = 64  # last check's worst points probed after an exchange
 # Hosts this small solve a start in well under a second: forking would cost more than it saves
 # (and the seed study's 2-DOF runs stay in one process).
 PARALLEL_MIN_DOF = 6
-_STARTS: tuple | None = None  # (setup, objective, starts, margin), set just before a fork
-
-
-def _solve_start(k: int) -> NLPSolution:
-    s, objective, x_starts, margin = _STARTS
-    return s.problem.solve(s.scenarios, objective, x_starts[k], margin_per_s=margin)
-
-
-def _can_fork() -> bool:
-    from ..executors import available_cores
-
-    return ("fork" in mp.get_all_start_methods() and available_cores() > 1
-            and not mp.current_process().daemon)
 
 
 def solve_starts(s: Setup, objective: str, x_starts: np.ndarray, margin: float) -> list[NLPSolution] | None:
@@ -61,17 +49,9 @@ def solve_starts(s: Setup, objective: str, x_starts: np.ndarray, margin: float) 
     The solves are independent and deterministic, so the answers are those of a serial run; the
     selection and every LAPACK check stay in this process, in start order.
     """
-    global _STARTS
-    if len(x_starts) < 2 or s.host.n_dof < PARALLEL_MIN_DOF or not _can_fork():
+    if len(x_starts) < 2 or s.host.n_dof < PARALLEL_MIN_DOF or not can_fork():
         return None
-    from ..executors import available_cores
-
-    _STARTS = (s, objective, x_starts, margin)
-    try:
-        with mp.get_context("fork").Pool(min(available_cores(), len(x_starts))) as pool:
-            return pool.map(_solve_start, range(len(x_starts)), chunksize=1)
-    finally:
-        _STARTS = None
+    return fork_map([partial(s.problem.solve, s.scenarios, objective, x0, margin_per_s=margin) for x0 in x_starts])
 
 
 def exchange_points(v: Verification, n_tmd: int) -> np.ndarray:

@@ -9,9 +9,11 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 
+from ..forking import Background
 from ..models import SymbolicModel
 from ..progress import RunOptions, status
 from ..spec.design import DesignSpec
@@ -187,17 +189,46 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
     out.append(shared("no_tmd", lambda: bl.no_tmd(s.host, s.scenarios, s.axes, s.counts)))
     out.append(shared("reference_tmd", lambda: bl.reference_tmd(s.host, s.space, s.axes, tol, s.counts)))
     out.append(bl.den_hartog(s.host, s.space, optimum_mass_ratio, s.axes, tol, s.counts))
-    margin = spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
+    margin = baseline_margin(spec, objective)
     status(f"  baseline: grid {spec.baselines.grid_resolution} per variable", options)
     res = spec.baselines.grid_resolution
     evaluated = shared(("grid", res), lambda: bl.timed(bl.grid_lower_bounds, s.ev, s.scenarios, res))
     out.append(bl.grid(s.ev, s.scenarios, s.axes, s.corners, s.counts, res, objective, margin, evaluated))
     if spec.baselines.differential_evolution:
         status("  baseline: differential_evolution", options)
-        b = spec.baselines
-        out.append(bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, margin, b.de_random_seed, b.de_popsize,
-                         b.de_maxiter, b.de_tol, b.de_atol_per_s))
+        background = cache.get("differential_evolution")
+        out.append(background.result_of(objective) if background is not None and objective in background.objectives
+                   else de_baseline(s, objective))
     return tuple(out)
+
+
+def baseline_margin(spec: DesignSpec, objective: str) -> float:
+    """The margin a baseline of ``objective`` is held to (min_mass with the solver's back-off)."""
+    return spec.margin_per_s + (spec.solver.feasibility_backoff_per_s if objective == "min_mass" else 0.0)
+
+
+def de_baseline(s: Setup, objective: str) -> BaselineResult:
+    """The differential-evolution contender of ``objective`` (fixed seed, verified like the optimum)."""
+    b = s.spec.baselines
+    return bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, objective, baseline_margin(s.spec, objective),
+                 b.de_random_seed, b.de_popsize, b.de_maxiter, b.de_tol, b.de_atol_per_s)
+
+
+class BackgroundDE:
+    """Every objective's differential-evolution baseline, each computed in a forked worker while the
+    designer runs: DE needs nothing the designer produces, and with a fixed seed its answer is the
+    one computed in line (which happens where no worker can be forked)."""
+
+    def __init__(self, s: Setup, objectives: tuple[str, ...]) -> None:
+        self.objectives = tuple(objectives)
+        self._jobs = {o: Background(partial(de_baseline, s, o)) for o in self.objectives}
+
+    def result_of(self, objective: str) -> BaselineResult:
+        return self._jobs[objective].result()
+
+    def close(self) -> None:
+        for job in self._jobs.values():
+            job.close()
 
 
 def _against_baselines(s: Setup, r: DesignResult, baselines: tuple[BaselineResult, ...], options: RunOptions,
@@ -280,12 +311,19 @@ def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = 
     results: dict[str, DesignResult] = {}
     cache: dict = {}  # this call only
     order = sorted(set(objectives), key=lambda o: o != "min_max_growth")  # min-max first: min_mass starts there
-    for obj in order:
-        status(f"design {obj}", options)
-        r = run_objective(s, obj, options, minmax=results.get("min_max_growth"), cache=cache)
-        if with_baselines:
-            r = _against_baselines(s, r, run_baselines(s, obj, r.total_mass_ratio, options, cache), options, cache,
-                                   results.get("min_max_growth"))
-        r = replace(r, setup_time_s=t_setup)
-        results[obj] = replace(r, curves=design_curves(s, r)) if with_curves else r
+    b = spec.baselines
+    if with_baselines and b.enabled and b.differential_evolution:
+        cache["differential_evolution"] = BackgroundDE(s, tuple(order))
+    try:
+        for obj in order:
+            status(f"design {obj}", options)
+            r = run_objective(s, obj, options, minmax=results.get("min_max_growth"), cache=cache)
+            if with_baselines:
+                r = _against_baselines(s, r, run_baselines(s, obj, r.total_mass_ratio, options, cache), options,
+                                       cache, results.get("min_max_growth"))
+            r = replace(r, setup_time_s=t_setup)
+            results[obj] = replace(r, curves=design_curves(s, r)) if with_curves else r
+    finally:
+        if "differential_evolution" in cache:
+            cache["differential_evolution"].close()
     return tuple(results[o] for o in objectives)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from functools import cached_property
+from functools import cached_property, partial
 from typing import Literal
 
 import casadi as ca
@@ -27,6 +27,7 @@ import numpy as np
 
 from ..core import Drift
 from ..core.drift import Kind
+from ..forking import can_fork, cores, fork_map
 from ..models import SymbolicModel
 from ..progress import RunOptions, progress
 from ..stability import abscissa_and_tolerance, time_scale
@@ -208,6 +209,9 @@ def _exponent(multipliers: np.ndarray, frequency_hz: float) -> float:
         return float(np.max(np.log(np.abs(multipliers)))) * frequency_hz
 
 
+PARALLEL_MIN_CELLS = 8  # below this a map is quicker in one process than forked
+
+
 def floquet_map(
     host: SymbolicModel,
     parameter: str,
@@ -233,8 +237,20 @@ def floquet_map(
         sig = np.where(np.abs(sig) <= tol, 0.0, sig)  # LAPACK noise on neutral modes is not growth
         fmax[:, j], fmean[:, j] = sig.max(), sig.mean()
     cells = [(i, j) for i in range(f.size) for j in range(a.size)]
-    for i, j in progress(cells, "Floquet map", options, total=len(cells)):
-        rho = np.linalg.eigvals(solver.monodromy(r0, a[j], f[i], _segments(frozen[j][0], f[i])))
-        ex[i, j] = _exponent(rho, f[i])
+
+    def exponents(chunk):
+        return [_exponent(np.linalg.eigvals(solver.monodromy(r0, a[j], f[i], _segments(frozen[j][0], f[i]))), f[i])
+                for i, j in chunk]
+
+    # cells are independent integrations: interleaved chunks in forked workers, else one by one
+    n = cores() if can_fork() and len(cells) >= PARALLEL_MIN_CELLS else 1
+    if n > 1:
+        chunks = [cells[k::n] for k in range(n)]
+        for chunk, values in zip(chunks, fork_map([partial(exponents, c) for c in chunks])):
+            for (i, j), e in zip(chunk, values):
+                ex[i, j] = e
+    else:
+        for i, j in progress(cells, "Floquet map", options, total=len(cells)):
+            ex[i, j] = exponents([(i, j)])[0]
     tol = np.array([solver.neutral_tolerance(fi) for fi in f])[:, None] * np.ones((1, a.size))
     return FloquetMap(solver.drift, float(r0), a, f, ex, fmax, fmean, label, tol)

@@ -10,53 +10,28 @@ in line.
 
 from __future__ import annotations
 
-import multiprocessing as mp
-import os
 import time
 from typing import Any
 
-_TASK: tuple | None = None  # (stage, ctx), set just before a fork; read by the child
-
-
-def _child(_: int):
-    stage, ctx = _TASK
-    t0 = time.perf_counter()
-    try:
-        return "ok", stage.run(stage.spec(ctx.problem), ctx), time.perf_counter() - t0
-    except Exception as exc:  # noqa: BLE001 - raised again in the parent, as if run in line
-        return "error", exc, time.perf_counter() - t0
+from ..forking import Background, can_fork
 
 
 def available() -> bool:
-    return "fork" in mp.get_all_start_methods() and len(os.sched_getaffinity(0)) > 1
+    return can_fork()
 
 
 class Pending:
     """A stage running in a forked worker (or, where none can be forked, already computed)."""
 
     def __init__(self, stage, ctx) -> None:
-        global _TASK
         self.stage = stage
-        if not available():
+
+        def timed():
             t0 = time.perf_counter()
-            self._done = ("ok", stage.run(stage.spec(ctx.problem), ctx), time.perf_counter() - t0)
-            self._pool = None
-            return
-        _TASK = (stage, ctx)
-        self._pool = mp.get_context("fork").Pool(1)
-        self._async = self._pool.apply_async(_child, (0,))
-        _TASK = None
+            return stage.run(stage.spec(ctx.problem), ctx), time.perf_counter() - t0
+
+        self._job = Background(timed)
 
     def result(self) -> tuple[Any, float]:
         """(result, seconds); an exception of the stage is raised here."""
-        if self._pool is not None:
-            try:
-                self._done = self._async.get()
-            finally:
-                self._pool.close()
-                self._pool.join()
-                self._pool = None
-        kind, value, seconds = self._done
-        if kind == "error":
-            raise value
-        return value, seconds
+        return self._job.result()

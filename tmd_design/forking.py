@@ -1,0 +1,101 @@
+"""Work forked beside this process: independent calls mapped over workers, or one call in the
+background while this process goes on.
+
+A forked child inherits everything (CasADi functions, models, caches), so nothing is pickled on
+the way in; only the plain result travels back. Used only where the calls are independent and
+deterministic, so the answers are those of running them in line. Where the platform cannot fork,
+with one core, or inside a daemonic worker (which may not have children), everything runs in line.
+"""
+
+from __future__ import annotations
+
+import itertools
+import multiprocessing as mp
+from collections.abc import Callable, Sequence
+from typing import Any
+
+_CALLS: dict[int, Callable[[], Any]] = {}  # registered just before a fork; the children read them
+_KEYS = itertools.count()
+
+
+def cores() -> int:
+    """Cores this process may run on."""
+    from .executors import available_cores
+
+    return available_cores()
+
+
+def can_fork() -> bool:
+    return "fork" in mp.get_all_start_methods() and cores() > 1 and not mp.current_process().daemon
+
+
+def _run(key: int) -> tuple[str, Any]:
+    try:
+        return "ok", _CALLS[key]()
+    except Exception as exc:  # noqa: BLE001 - raised again in the parent, as if run in line
+        return "error", exc
+
+
+def _value(outcome: tuple[str, Any]) -> Any:
+    kind, value = outcome
+    if kind == "error":
+        raise value
+    return value
+
+
+def fork_map(calls: Sequence[Callable[[], Any]]) -> list:
+    """``[c() for c in calls]``, in forked workers (one per core) where possible."""
+    if len(calls) < 2 or not can_fork():
+        return [c() for c in calls]
+    keys = [next(_KEYS) for _ in calls]
+    _CALLS.update(zip(keys, calls))
+    try:
+        with mp.get_context("fork").Pool(min(cores(), len(calls))) as pool:
+            outcomes = pool.map(_run, keys, chunksize=1)
+    finally:
+        for k in keys:
+            _CALLS.pop(k, None)
+    return [_value(o) for o in outcomes]
+
+
+class Background:
+    """``call()`` computed in one forked worker from construction on; :meth:`result` waits for it
+    (computed in line at construction where no worker can be forked)."""
+
+    def __init__(self, call: Callable[[], Any]) -> None:
+        self._pool = None
+        if not can_fork():
+            self._outcome = _run_inline(call)
+            return
+        key = next(_KEYS)
+        _CALLS[key] = call
+        try:
+            self._pool = mp.get_context("fork").Pool(1)  # the worker is forked here, with the call
+            self._async = self._pool.apply_async(_run, (key,))
+        finally:
+            _CALLS.pop(key, None)
+
+    def close(self) -> None:
+        """Stop the worker if its result was not taken (an error upstream); a no-op otherwise."""
+        if self._pool is not None:
+            self._pool.terminate()
+            self._pool.join()
+            self._pool = None
+            self._outcome = ("error", RuntimeError("background call closed before its result was taken"))
+
+    def result(self) -> Any:
+        if self._pool is not None:
+            try:
+                self._outcome = self._async.get()
+            finally:
+                self._pool.close()
+                self._pool.join()
+                self._pool = None
+        return _value(self._outcome)
+
+
+def _run_inline(call: Callable[[], Any]) -> tuple[str, Any]:
+    try:
+        return "ok", call()
+    except Exception as exc:  # noqa: BLE001 - raised by result(), as from a worker
+        return "error", exc
