@@ -176,3 +176,21 @@ def test_the_verdict_says_how_good_a_verified_design_is():
     for name, gap in o["gap_to_baselines_per_s"].items():
         assert f"{name} {gap:+.4g}" in text
     assert ("check **passed**" if o["passed"] else "check **FAILED**") in text
+
+
+def test_every_figure_s_numbers_are_in_one_data_npz(seed_run):
+    # data.npz holds every array of every section, keyed by its path in the result; the first
+    # sweep's spectral abscissa there equals the same numbers in its CSV (two independent writers).
+    import csv
+
+    d = np.load(seed_run / "data" / "data.npz")
+    summary = json.loads((seed_run / "summary.json").read_text())
+    name = summary["studies"][0]["name"]
+    sa = d["studies.results.0.main.spectral_abscissa"]
+    grid = d["studies.results.0.grid"]
+    with (seed_run / "data" / f"sweep_{name}.csv").open() as fh:
+        rows = list(csv.DictReader(fh))
+    rows = [r for r in rows if r["mode"] == "1" and r["curve"] == rows[0]["curve"]]  # the main curve
+    assert len(rows) == grid.size
+    np.testing.assert_array_equal(sa, [float(r["spectral_abscissa_per_s"]) for r in rows])
+    assert any(k.startswith("studies.results.") and k.endswith(".spectral_abscissa") for k in d.files)

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..export import write_exports
-from ..tabular import write_csv
+from ..tabular import write_csv, write_npz
 from .figures import Figures
 from .html import to_html
 from .markdown import document
@@ -64,7 +64,9 @@ MAX_CSV_ROWS = 200_000
 
 
 def write_data(result, folder: Path) -> None:
-    """The numbers behind the figures as CSV: sweeps, maps, Monte Carlo samples, time histories."""
+    """The numbers behind the figures: CSV for sweeps, maps, Monte Carlo samples and time
+    histories, and every array of every section in one ``data.npz``."""
+    write_npz(folder / "data.npz", result)
     for study in result.studies:
         if getattr(study, "kind", "") in ("sweep", "map"):
             write_csv(folder / f"{study.kind}_{study.name}.csv", study.rows())
