@@ -58,6 +58,9 @@ def pretty(name: str) -> str:
         return "stiffness drift factor r = k_y / k_y,nominal [-]"
     if name == "stiffness_scale":
         return "stiffness scale (K_s factor) [-]"
+    for ratio in ("mass_ratio", "tuning_ratio", "damping_ratio"):  # a TMD's design variable
+        if name.endswith("_" + ratio):
+            return f"{name[: -len(ratio) - 1]} {ratio.replace('_', ' ')} [-]"
     return name + " [-]"
 
 

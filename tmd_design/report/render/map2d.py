@@ -47,12 +47,16 @@ def draw_map(r, ax=None):
     crosses = bool(np.any(S <= level) and np.any(S > level))
     if crosses:
         ax.contour(r.x, r.y, S, levels=[level], colors="k", linewidths=1.4)
-        ax.plot([], [], color="w", lw=1.8, label="σ = 0")
+        ax.plot([], [], color="k", lw=1.4, label="σ = 0")
     for label, mx, my in r.markers:
         ax.plot(mx, my, marker="*", ms=11, mec="k", mfc="gold", ls="none", label=label)
     ax.set_xlabel(pretty(r.x_parameter))
     ax.set_ylabel(pretty(r.y_parameter))
-    ax.set_title(f"Stability map: {r.name}")
+    title = f"Stability map: {r.name}"
+    if not crosses:  # one colour everywhere: say which side of the boundary the whole map is on
+        title += (f"\nunstable everywhere on the map (smallest {lo:+.3g} 1/s)" if lo > level
+                  else f"\nstable everywhere on the map (largest {hi:+.3g} 1/s)")
+    ax.set_title(title, fontsize=10)
     if r.markers or crosses:
         ax.legend(loc="upper right", facecolor="0.85")
     return fig
