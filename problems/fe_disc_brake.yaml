@@ -20,7 +20,10 @@ model:
   coordinates: data/fe_disc_brake/coordinates.csv
   mu: 0.4
   reference_frequency_hz: 6811.6
-  reduction: {max_frequency_hz: 20500.0, max_modes: 80}
+  # CEA on the real modes up to 3x the squeal frequency; the designer's reduced model keeps those up
+  # to 2x (13 of 26) with the full model's unstable shape in its basis, so the nominal unstable
+  # eigenvalue stays exact, and every design is re-checked on the full model.
+  reduction: {max_frequency_hz: 20500.0, max_modes: 80, design_max_frequency_hz: 13700.0}
   placement: {candidates: auto, top: 6, design_top: 2}
 design:
   objective: min_max_growth

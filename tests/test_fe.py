@@ -237,6 +237,12 @@ def test_the_full_model_s_unstable_shape_makes_the_reduced_eigenvalue_exact(smal
     assert enriched.n_mode_vectors == 2
     assert abs(reduced_flutter(plain) - target) > 1e-6 * abs(target)
     assert abs(reduced_flutter(enriched) - target) < 1e-10 * abs(target)
+    # a smaller design basis (reduction.design_max_frequency_hz: 6 of the 10 modes) stays exact there too
+    from tmd_design.fe.host import design_modes
+
+    fewer = design_modes(modes, float(modes.frequencies_hz[5]))
+    assert fewer.frequencies_hz.size == 6
+    assert abs(reduced_flutter(reduce(small, fewer, ["q12"], True, 0, vectors)) - target) < 1e-10 * abs(target)
 
 
 def test_modal_damping_is_the_dense_low_rank_term_on_every_path(small):

@@ -33,10 +33,16 @@ class FEHost:
     modes_time_s: float = 0.0
     friction_vectors: int = 0
     mode_vectors: tuple[np.ndarray, ...] = field(default=(), repr=False)
+    design_modes: RealModes | None = field(default=None, repr=False)  # the designer's (default: modes)
+
+    @property
+    def basis_modes(self) -> RealModes:
+        """The real modes of the designer's reduced model."""
+        return self.modes if self.design_modes is None else self.design_modes
 
     def reduced_for(self, dofs: Sequence[str]) -> SymbolicModel:
         """A reduced host with static attachment modes at ``dofs`` (placement candidates)."""
-        red = reduce(self.model, self.modes, list(dofs), True, self.friction_vectors, self.mode_vectors)
+        red = reduce(self.model, self.basis_modes, list(dofs), True, self.friction_vectors, self.mode_vectors)
         return reduced_host(self.model, red, {d: modal_mass(self.model, self.target.shape, d) for d in dofs})
 
 
@@ -88,11 +94,20 @@ def build_fe_host(spec, base_dir: Path, attachment_dofs: Sequence[str]) -> FEHos
     target = _target(host_modes, spec.reference_frequency_hz)
     dofs = list(dict.fromkeys(attachment_dofs))
     vectors = unstable_mode_vectors(model, host_modes, r.unstable_mode_vectors)
-    red = reduce(model, modes, dofs, True, r.friction_vectors, vectors)
+    basis = design_modes(modes, r.design_max_frequency_hz)
+    red = reduce(model, basis, dofs, True, r.friction_vectors, vectors)
     masses = {d: modal_mass(model, target.shape, d) for d in dofs}
     host = reduced_host(model, red, masses)
     return FEHost(model, modes, host_modes, target, red, host, paths, t1 - t0, time.perf_counter() - t1,
-                  r.friction_vectors, vectors)
+                  r.friction_vectors, vectors, None if basis is modes else basis)
+
+
+def design_modes(modes: RealModes, max_frequency_hz: float | None) -> RealModes:
+    """The CEA's real modes up to ``max_frequency_hz`` (at least two; all when None)."""
+    if max_frequency_hz is None or max_frequency_hz >= modes.cutoff_hz:
+        return modes
+    keep = max(2, int(np.sum(modes.frequencies_hz <= max_frequency_hz)))
+    return RealModes(modes.frequencies_hz[:keep], modes.shapes[:, :keep], float(max_frequency_hz), True)
 
 
 def with_modal_damping(model: FEModel, modes: RealModes, zeta: float) -> FEModel:

@@ -91,7 +91,7 @@ def _attachment(fe: FEHost, ctx: Context) -> tuple[dict, ...]:
     for dof in fe.reduction.attachment_dofs:
         m = REFERENCE_TMD[0] * modal_mass(fe.model, target.shape, dof)
         k, d = m * (REFERENCE_TMD[1] * w) ** 2, 2 * REFERENCE_TMD[2] * m * REFERENCE_TMD[1] * w
-        e = attachment_error(fe.model, fe.modes, dof, m, k, d, target.eigenvalue, fe.friction_vectors)
+        e = attachment_error(fe.model, fe.basis_modes, dof, m, k, d, target.eigenvalue, fe.friction_vectors)
         out.append({"dof": dof, "tmd_m_kg": m, "tmd_k_N_per_m": k, "tmd_d_N_s_per_m": d,
                     "eigenvalue_full": e.full, "eigenvalue_corrected": e.corrected,
                     "eigenvalue_uncorrected": e.uncorrected, "relative_error_corrected": e.error_corrected,

@@ -116,6 +116,10 @@ class FEReduction(Strict):
     # the full model's own complex shapes (real and imaginary parts) of up to this many unstable
     # modes added to the basis, so the reduced model has those eigenvalues exactly (0: none)
     unstable_mode_vectors: Annotated[int, Field(ge=0, le=20)] = 4
+    # real modes the designer's reduced model keeps (default: every mode of the CEA). A lower
+    # cutoff makes each design iteration cheaper; the unstable shapes above keep the nominal
+    # unstable eigenvalues exact and the full-model verification checks every design.
+    design_max_frequency_hz: Positive | None = None
 
 
 class FEPlacement(Strict):

@@ -110,9 +110,10 @@ def cea_markdown(r, figures) -> str:
         f"{r.real_mode_frequencies_hz.size} real modes of (K_s, M) up to {r.cutoff_hz:g} Hz "
         f"({r.real_mode_frequencies_hz.min():.1f} to {r.real_mode_frequencies_hz.max():.1f} Hz)"
         + ("" if r.cutoff_reached else " — **the cutoff was not reached: raise reduction.max_modes**")
-        + f"; the reduced model the designer works on has {len(r.reduced_dofs)} coordinates (the modes, static "
-        "responses K_s^-1 K_f Phi to the modes' friction forces, and one static attachment mode per TMD DOF, each "
-        "TMD DOF being itself a coordinate). Damping ratio ζ = -Re λ / |λ|; the Abaqus/Nastran CEA convention is -2 Re λ / |Im λ|.", "",
+        + f"; the reduced model the designer works on has {len(r.reduced_dofs)} coordinates (real modes "
+        "(those up to `reduction.design_max_frequency_hz` where it is set), static responses K_s^-1 K_f Phi to "
+        "the modes' friction forces, the full model's own shapes of the unstable modes, and one static attachment "
+        "mode per TMD DOF, each TMD DOF being itself a coordinate). Damping ratio ζ = -Re λ / |λ|; the Abaqus/Nastran CEA convention is -2 Re λ / |Im λ|.", "",
         figures.add("cea_modes", draw_cea(r), "CEA: growth rate against frequency"), "",
         f"**Unstable modes** ({len(r.unstable)} of {len(r.modes)}):", "",
         "| mode | frequency [Hz] | growth rate [1/s] | ζ = -Re/abs(λ) | ζ Abaqus = -2Re/abs(Im) | dominant DOFs |",
