@@ -36,7 +36,8 @@ design:
   baselines: {enabled: false}
 # The time-domain check on the reduced model (CVODES): a 1 um pad displacement, 50 ms (340 periods
 # of the squeal), nominal and at the drift edge. Without a TMD it diverges (1e6 x after about
-# ln(1e6) / 1095 1/s = 13 ms); the design must decay.
+# ln(1e6) / 1095 1/s = 13 ms of pure growth; 17 ms as run, since the displacement excites the
+# unstable mode only in part); the design must decay.
 time_domain:
   runs:
     - {name: nominal, duration_s: 0.05, initial_displacement_m: {pad_n0.uy: 1.0e-6}, designs: [no_tmd, min_max_growth]}

@@ -123,7 +123,7 @@ def cea_markdown(r, figures) -> str:
         "**Projection checked on the full model** (every unstable mode): relative residual of "
         "(λ² M + λ D + K) x with the projected shape, and the full sparse eigenvalue nearest it "
         "(shift-invert `eigs`); and the same eigenvalue of the reduced model the designer works on (modes, "
-        "friction vectors K_s^-1 K_f Phi and attachment modes):", "",
+        "friction vectors K_s^-1 K_f Phi, the unstable modes' full-model shapes and attachment modes):", "",
         "| mode | projected λ [1/s] | full-model λ [1/s] | relative difference | relative residual | reduced model λ | its relative difference |",
         "|---|---|---|---|---|---|---|",
         *[f"| {c['mode']} | {_z(c['eigenvalue_projected'])} | {_z(c['eigenvalue_full'])} | "
