@@ -29,11 +29,15 @@ def can_fork() -> bool:
     return "fork" in mp.get_all_start_methods() and cores() > 1 and not mp.current_process().daemon
 
 
-def _run(key: int) -> tuple[str, Any]:
+def _outcome(call: Callable[[], Any]) -> tuple[str, Any]:
     try:
-        return "ok", _CALLS[key]()
-    except Exception as exc:  # noqa: BLE001 - raised again in the parent, as if run in line
+        return "ok", call()
+    except Exception as exc:  # noqa: BLE001 - raised again by the caller, as if run in line
         return "error", exc
+
+
+def _run(key: int) -> tuple[str, Any]:
+    return _outcome(_CALLS[key])
 
 
 def _value(outcome: tuple[str, Any]) -> Any:
@@ -65,7 +69,7 @@ class Background:
     def __init__(self, call: Callable[[], Any]) -> None:
         self._pool = None
         if not can_fork():
-            self._outcome = _run_inline(call)
+            self._outcome = _outcome(call)
             return
         key = next(_KEYS)
         _CALLS[key] = call
@@ -92,10 +96,3 @@ class Background:
                 self._pool.join()
                 self._pool = None
         return _value(self._outcome)
-
-
-def _run_inline(call: Callable[[], Any]) -> tuple[str, Any]:
-    try:
-        return "ok", call()
-    except Exception as exc:  # noqa: BLE001 - raised by result(), as from a worker
-        return "error", exc

@@ -21,9 +21,6 @@ from dataclasses import dataclass, field
 from .tmd import TMD
 
 NO_TMD = "no_tmd"
-REFERENCE_TMD = "reference_tmd"
-# Names a problem file may use for a design; resolved to the design's one name.
-LEGACY_ALIASES = {"seed_tmd": REFERENCE_TMD}
 
 # The seed study's recommended TMD (baseline ``reference_tmd``): 5 % mass ratio, tuned to the reference
 # frequency (tuning ratio 1), 10 % damping ratio.

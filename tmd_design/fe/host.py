@@ -33,12 +33,11 @@ class FEHost:
     modes_time_s: float = 0.0
     friction_vectors: int = 0
     mode_vectors: tuple[np.ndarray, ...] = field(default=(), repr=False)
-    design_modes: RealModes | None = field(default=None, repr=False)  # the designer's (default: modes)
+    basis_modes: RealModes | None = field(default=None, repr=False)  # the designer's real modes
 
-    @property
-    def basis_modes(self) -> RealModes:
-        """The real modes of the designer's reduced model."""
-        return self.modes if self.design_modes is None else self.design_modes
+    def __post_init__(self) -> None:
+        if self.basis_modes is None:
+            object.__setattr__(self, "basis_modes", self.modes)
 
     def reduced_for(self, dofs: Sequence[str]) -> SymbolicModel:
         """A reduced host with static attachment modes at ``dofs`` (placement candidates)."""
@@ -99,7 +98,7 @@ def build_fe_host(spec, base_dir: Path, attachment_dofs: Sequence[str]) -> FEHos
     masses = {d: modal_mass(model, target.shape, d) for d in dofs}
     host = reduced_host(model, red, masses)
     return FEHost(model, modes, host_modes, target, red, host, paths, t1 - t0, time.perf_counter() - t1,
-                  r.friction_vectors, vectors, None if basis is modes else basis)
+                  r.friction_vectors, vectors, basis)
 
 
 def design_modes(modes: RealModes, max_frequency_hz: float | None) -> RealModes:

@@ -9,6 +9,7 @@ import time
 import numpy as np
 
 from ..context import OK, Context, Outcome
+from ..core import REFERENCE_TMD_RATIOS, tmd_si
 from ..progress import RunOptions, progress, status
 from .cea import check_mode, full_eigenvalue, mode_table, participation
 from .host import FEHost
@@ -16,9 +17,6 @@ from .model import FEModel
 from .reduce import attachment_error, modal_mass
 from .result import CEAResult, FEDesignCheck, FEVerification, ShapeData
 
-# The reference TMD that measures the attachment correction: 5 % of the target mode's effective
-# mass at the DOF, tuned to the target frequency, 10 % damping (the seed study's TMD in ratios).
-REFERENCE_TMD = (0.05, 1.0, 0.10)
 SHAPES_SHOWN = 3
 
 
@@ -89,8 +87,8 @@ def _attachment(fe: FEHost, ctx: Context) -> tuple[dict, ...]:
     target = fe.target
     w = 2 * np.pi * target.frequency_hz
     for dof in fe.reduction.attachment_dofs:
-        m = REFERENCE_TMD[0] * modal_mass(fe.model, target.shape, dof)
-        k, d = m * (REFERENCE_TMD[1] * w) ** 2, 2 * REFERENCE_TMD[2] * m * REFERENCE_TMD[1] * w
+        # the reference TMD (5 % of the target mode's effective mass at the DOF, tuned to it, 10 %)
+        m, k, d = tmd_si(*REFERENCE_TMD_RATIOS, modal_mass(fe.model, target.shape, dof), w)
         e = attachment_error(fe.model, fe.basis_modes, dof, m, k, d, target.eigenvalue, fe.friction_vectors)
         out.append({"dof": dof, "tmd_m_kg": m, "tmd_k_N_per_m": k, "tmd_d_N_s_per_m": d,
                     "eigenvalue_full": e.full, "eigenvalue_corrected": e.corrected,

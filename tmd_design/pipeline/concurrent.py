@@ -13,11 +13,7 @@ from __future__ import annotations
 import time
 from typing import Any
 
-from ..forking import Background, can_fork
-
-
-def available() -> bool:
-    return can_fork()
+from ..forking import Background
 
 
 class Pending:

@@ -260,8 +260,9 @@ def objective_markdown(r, figures) -> str:
     if c is not None and c.maps:
         lines += ["", figures.add(f"design_{r.objective}_map", draw_stability_maps(r),
                                   "Worst-case stability map over (mass ratio, damping ratio)")]
-        if off_map_designs(r):
-            lines += ["", off_map_designs(r)]
+        off = off_map_designs(r)
+        if off:
+            lines += ["", off]
     return "\n".join(lines) + "\n"
 
 

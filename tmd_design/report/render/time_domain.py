@@ -29,13 +29,17 @@ _BUCKETS = 1500  # time slices of a drawn history: about the figure's pixel colu
 
 # --- words -------------------------------------------------------------------------------------
 
+def _growing(run) -> bool:
+    """Not diverged, but larger at the end than at the start and with a positive fitted growth."""
+    return run.envelope.growth_rate_per_s > 0 and run.amplitude_ratio[-1] > 1.0
+
+
 def headline(run) -> str:
     """One phrase: diverged when; growing (still below the divergence threshold) or bounded, with
     peak ratio and fitted growth."""
     if run.diverged:
         return f"diverged at t = {run.divergence_time_s:.3f} s"
-    growing = run.envelope.growth_rate_per_s > 0 and run.amplitude_ratio[-1] > 1.0
-    what = "growing, not diverged" if growing else "bounded"
+    what = "growing, not diverged" if _growing(run) else "bounded"
     return (
         f"{what} over {run.trajectory.t_s[-1]:.3g} s (peak ratio {run.amplitude_ratio.max():.3g}, "
         f"fitted growth {run.envelope.growth_rate_per_s:.3g} 1/s)"
@@ -73,7 +77,7 @@ def _floquet_finding(design: str, fr, run) -> str:
         f"(frozen-time max {fr.frozen_max_per_s:.4g}, mean {fr.frozen_mean_per_s:.4g} 1/s, frozen-unstable "
         f"{100 * fr.frozen_unstable_fraction:.0f} % of the period); time series "
         + (f"diverged at {run.divergence_time_s:.3f} s" if run.diverged else
-           f"{'growing' if run.envelope.growth_rate_per_s > 0 and run.amplitude_ratio[-1] > 1.0 else 'bounded'} "
+           f"{'growing' if _growing(run) else 'bounded'} "
            f"with fitted growth {run.envelope.growth_rate_per_s:.4g} 1/s")
         + "."
     )
