@@ -150,12 +150,14 @@ class AttachmentError:
 
 
 def attachment_error(model: FEModel, modes: RealModes, dof: str, m_kg: float, k_N_per_m: float, d_N_s_per_m: float,
-                     target: complex, friction_vectors: int = 0) -> AttachmentError:
-    """Measure the attachment correction on one TMD (relative eigenvalue error against the full model)."""
+                     target: complex, friction_vectors: int = 0, mode_vectors: Sequence[np.ndarray] = ()
+                     ) -> AttachmentError:
+    """Measure the attachment correction on one TMD (relative eigenvalue error against the full model),
+    on the basis ``reduce`` builds from the same modes and vectors."""
     j = model.index(dof)
     lam = {}
     for corr in (True, False):
-        red = reduce(model, modes, [dof], corr, friction_vectors)
+        red = reduce(model, modes, [dof], corr, friction_vectors, mode_vectors)
         row = red.basis[j]  # coupling vector: x_j = row . eta
         K = red.K_s * 1.0 + model.mu * red.K_f
         D = red.D + (model.mu * red.D_f if red.D_f is not None else 0.0)

@@ -89,7 +89,9 @@ def _attachment(fe: FEHost, ctx: Context) -> tuple[dict, ...]:
     for dof in fe.reduction.attachment_dofs:
         # the reference TMD (5 % of the target mode's effective mass at the DOF, tuned to it, 10 %)
         m, k, d = tmd_si(*REFERENCE_TMD_RATIOS, modal_mass(fe.model, target.shape, dof), w)
-        e = attachment_error(fe.model, fe.basis_modes, dof, m, k, d, target.eigenvalue, fe.friction_vectors)
+        # measured on the designer's own basis (its modes, friction vectors and unstable shapes)
+        e = attachment_error(fe.model, fe.basis_modes, dof, m, k, d, target.eigenvalue, fe.friction_vectors,
+                             fe.mode_vectors)
         out.append({"dof": dof, "tmd_m_kg": m, "tmd_k_N_per_m": k, "tmd_d_N_s_per_m": d,
                     "eigenvalue_full": e.full, "eigenvalue_corrected": e.corrected,
                     "eigenvalue_uncorrected": e.uncorrected, "relative_error_corrected": e.error_corrected,

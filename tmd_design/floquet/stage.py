@@ -24,7 +24,7 @@ def run_one(spec: FloquetSpec, ctx: Context) -> tuple[FloquetResult | None, Floq
         a = np.linspace(*spec.amplitudes.range, spec.amplitudes.points)
         f = np.linspace(*spec.frequencies_hz.range, spec.frequencies_hz.points)
         fmap = floquet_map(model, spec.parameter, spec.r0, a, f, spec.kind, dict(spec.set), ctx.options, spec.rtol,
-                           spec.method, label=f"{spec.name} ({ctx.catalogue.resolve(spec.design)})")
+                           spec.method, label=f"{spec.name} ({spec.design})")
     return point, fmap
 
 
@@ -35,5 +35,5 @@ def run(spec: list[FloquetSpec], ctx: Context) -> FloquetStudies:
             point, fmap = run_one(s, ctx)
         except (KeyError, ValueError) as exc:
             raise ProblemError(f"floquet {s.name}: {exc.args[0] if exc.args else exc}") from None
-        entries.append((s.name, ctx.catalogue.resolve(s.design), point, fmap))
+        entries.append((s.name, s.design, point, fmap))
     return FloquetStudies(tuple(entries))

@@ -36,8 +36,8 @@ def run(spec, ctx: Context) -> TimeDomainStudy:
             return drift_scenarios_study(ctx.host, chosen, ctx.host.drift_target, ctx.options,
                                          initial_displacement_m={dof: 1e-3})
         cat = ctx.catalogue.with_designs(own_designs(ctx))
-        return run_spec(spec, ctx.host, {n: cat.get(n) for n in (*cat, *cat.aliases) if cat.resolve(n) in cat},
-                        ctx.options)
+        # design aliases were resolved when the problem was loaded (spec.problem.with_aliases_resolved)
+        return run_spec(spec, ctx.host, {n: cat.get(n) for n in cat}, ctx.options)
     except (KeyError, ValueError) as exc:
         raise ProblemError(f"time_domain: {exc.args[0] if exc.args else exc}") from None
 
