@@ -35,6 +35,7 @@ import numpy as np
 from .eigen_band import band
 from .formulation import OBJECTIVES, SUCCESS, FormulationOptions, NLPSolution
 from .lifted_band import LiftedBandProblem
+from .receptance import BandTracker, PoleCache
 from .scenarios import ScenarioSet
 from .unitbox import UnitBox
 from .verify import Evaluator
@@ -64,11 +65,15 @@ class _BandModel:
         self._key: bytes | None = None
         self._band = None
         self.evaluations = 0
+        self.tracker = (BandTracker(problem.ev, scen, problem.band_size, problem.cluster_gap, problem.poles.poles(scen))
+                        if problem.tracking else None)
 
     def _at(self, u: np.ndarray):
         key = np.asarray(u, dtype=float).tobytes()
         if key != self._key:
-            self._band = band(self.p.ev, self.p.from_unit(u), self.scen, self.p.band_size, self.p.cluster_gap)
+            x = self.p.from_unit(u)
+            self._band = (self.tracker.band(x) if self.tracker is not None
+                          else band(self.p.ev, x, self.scen, self.p.band_size, self.p.cluster_gap))
             self._key = key
             self.evaluations += 1
         return self._band
@@ -147,8 +152,12 @@ class BandProblem:
     """The band NLP (same interface as :class:`~.formulation.EpigraphProblem`)."""
 
     def __init__(self, ev: Evaluator, options: FormulationOptions = FormulationOptions(),
-                 band_size: int | None = None, cluster_gap: float = 2e-3) -> None:
+                 band_size: int | None = None, cluster_gap: float = 2e-3, tracking: bool = True) -> None:
         self.ev, self.options, self.space = ev, options, ev.space
+        # tracking: band eigenvalues followed through the host's receptance (:mod:`.receptance`)
+        # between LAPACK seeds, instead of one LAPACK eigendecomposition per scenario and evaluation
+        self.tracking = tracking
+        self.poles = PoleCache(ev)
         n_upper = ev.host.n_dof + ev.space.n_tmd
         self.band_size = min(n_upper, band_size or ev.space.n_tmd + 2)
         self.cluster_gap = cluster_gap
@@ -171,8 +180,8 @@ class BandProblem:
               warm: NLPSolution | None = None) -> NLPSolution:
         """The band solve on the active scenarios (see :meth:`solve_active`), polished by the
         lifted band where it stalled or ends at a coalescence."""
-        first = self.solve_active(scen, objective, x0, margin_per_s, warm)
-        active = self._near_active(scen, first)
+        first, g = self._solve_active(scen, objective, x0, margin_per_s, warm)
+        active = self._near_active(g)
         if first.success and not self._coalescing(scen.subset(active), first.x):
             return first
         lifted = LiftedBandProblem(self.ev, self.options, self.band_size)
@@ -188,10 +197,16 @@ class BandProblem:
         with the ``2 (n + 1)`` worst scenarios at ``x0`` (and every one within ``ACTIVE_WINDOW``
         sigma_scale of the worst, up to ``ACTIVE_MAX_FIRST``); after each solve LAPACK eigenvalues
         (no vectors) of every scenario add the ``2 (n + 1)`` worst of those above the solve's
-        bound, and the solve continues warm from its answer. The answer satisfies the epigraph on
-        every scenario (to ``ACTIVE_TOLERANCE_PER_S``); after ``ACTIVE_ROUNDS`` rounds the last
-        solve carries them all.
+        bound, and the solve continues warm from its answer. With tracked bands (``tracking``) the
+        same LAPACK check also catches an active scenario whose spectral abscissa the tracker did
+        not follow: that solve is repeated, re-seeded at its answer. The answer satisfies the
+        epigraph on every scenario (to ``ACTIVE_TOLERANCE_PER_S``); after ``ACTIVE_ROUNDS`` rounds
+        the last solve carries them all.
         """
+        return self._solve_active(scen, objective, x0, margin_per_s, warm)[0]
+
+    def _solve_active(self, scen, objective, x0, margin_per_s, warm) -> tuple[NLPSolution, np.ndarray]:
+        """:meth:`solve_active`, and the LAPACK spectral abscissa of every scenario at its answer."""
         g = self.ev.growth(self.space.clip(x0), scen)[0]
         step = 2 * (self.free.size + 1)
         order = np.argsort(-g, kind="stable")
@@ -203,19 +218,20 @@ class BandProblem:
                 active = np.arange(len(scen))
             sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm)
             iterations, elapsed = iterations + sol.iterations, elapsed + sol.time_s
-            if active.size == len(scen):
-                break
             g = self.ev.growth(sol.x, scen)[0]
-            above = np.setdiff1d(np.flatnonzero(g > sol.growth_bound_per_s + ACTIVE_TOLERANCE_PER_S), active)
-            if above.size == 0:
+            above = np.flatnonzero(g > sol.growth_bound_per_s + ACTIVE_TOLERANCE_PER_S)
+            if not self.tracking:  # LAPACK bands: an active scenario is never missed
+                above = np.setdiff1d(above, active)
+            if above.size == 0 or round_ == ACTIVE_ROUNDS:
                 break
+            # An active scenario above the bound is an eigenvalue the tracker did not follow: the
+            # next solve re-seeds it by LAPACK at this answer.
             above = above[np.argsort(-g[above], kind="stable")[:step]]
             active, x0, warm = np.union1d(active, above), sol.x, sol
-        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen))
+        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen)), g
 
-    def _near_active(self, scen: ScenarioSet, sol: NLPSolution, count: int = POLISH_SCENARIOS) -> np.ndarray:
-        """The scenarios whose spectral abscissa at ``sol`` is within ``sigma_scale`` of the worst."""
-        g = self.ev.growth(sol.x, scen)[0]
+    def _near_active(self, g: np.ndarray, count: int = POLISH_SCENARIOS) -> np.ndarray:
+        """The scenarios whose spectral abscissa ``g`` is within ``sigma_scale`` of the worst."""
         order = np.argsort(-g)[:count]
         return np.sort(order[g[order] >= g[order[0]] - self.options.sigma_scale_per_s])
 

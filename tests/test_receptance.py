@@ -1,0 +1,179 @@
+"""Band eigenvalues tracked through the host's receptance: the same band as LAPACK's, exact
+derivatives, LAPACK wherever tracking is unsafe, and a designer whose answer does not change."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from tmd_design.design import band as band_module
+from tmd_design.design import design_tmd
+from tmd_design.design.eigen_band import Band, band
+from tmd_design.design.receptance import BandTracker, PoleCache, host_poles
+from tmd_design.design.setup import setup
+from tmd_design.models import matrix_model
+from tmd_design.progress import RunOptions
+from tmd_design.spec.design import DesignSpec
+
+QUIET = RunOptions(quiet=True)
+
+
+def chain_host(n: int = 8):
+    """n unit masses in a chain (260-340 Hz), 1 % damping, and one friction entry K_f = e_p e_q^T
+    coupling the two closest modes with the flutter-prone sign (the scaling benchmark's host,
+    smaller): at mu = 0.3 those two modes flutter, about +10 1/s. Returns (host, flutter mode's
+    frequency [Hz], the DOF where that mode is largest)."""
+    w0 = 2 * np.pi * 260.0
+    K = np.diag(w0**2 * (1.0 + 0.3 * np.arange(n) / (n - 1)))
+    for i in range(n - 1):
+        K[np.ix_([i, i + 1], [i, i + 1])] += 0.5 * w0**2 * np.array([[1.0, -1.0], [-1.0, 1.0]])
+    lam, Phi = np.linalg.eigh(K)
+    a = int(np.argmin(np.diff(lam)))
+    C = np.outer(Phi[:, a], Phi[:, a + 1]) * np.outer(Phi[:, a + 1], Phi[:, a])
+    np.fill_diagonal(C, 0.0)
+    p, q = np.unravel_index(np.argmin(C), C.shape)
+    Kf = np.zeros((n, n))
+    Kf[p, q] = w0**2
+    host = matrix_model(np.eye(n), 2 * 0.01 * w0 * np.eye(n), K, Kf, 0.3)
+    _, D, Kt = host.evaluate()
+    ev, V = np.linalg.eig(np.block([[np.zeros((n, n)), np.eye(n)], [-Kt, -D]]))
+    i = int(np.argmax(ev.real))
+    return host, abs(ev[i].imag) / (2 * np.pi), int(np.argmax(np.abs(V[:n, i])))
+
+
+def chain_setup(n_tmd: int, formulation: str = "band"):
+    host, f_hz, dof = chain_host()
+    dofs = [dof, (dof + 3) % 8, (dof + 5) % 8][:n_tmd]
+    tmds = [{"name": f"t{i + 1}", "dof": f"q{d + 1}"} for i, d in enumerate(dofs)]
+    spec = DesignSpec(reference_frequency_hz=f_hz, tmds=tmds, baselines={"enabled": False},
+                      solver={"formulation": formulation},
+                      uncertain=[{"parameter": "stiffness_scale", "range": [0.9, 1.1], "samples": 7}])
+    return host, spec, setup(host, spec)
+
+
+def _walk(s, steps: int = 6, size: float = 0.02, seed: int = 3):
+    """Designs along a random walk from the box centre, steps of ``size`` x the box width."""
+    rng = np.random.default_rng(seed)
+    x = s.space.center()
+    out = [x]
+    for _ in range(steps):
+        x = s.space.clip(x + size * (rng.random(x.size) - 0.5) * (s.space.upper - s.space.lower))
+        out.append(x)
+    return out
+
+
+@pytest.mark.parametrize("n_tmd", [1, 3])
+def test_the_tracked_band_is_lapacks_band_along_a_design_path(n_tmd):
+    # Reference: the band from the coupled state matrix's LAPACK eigendecomposition, left and right
+    # vectors (eigen_band.band). Newton on det X = 0 converges to 1e-13 relative: eigenvalues agree
+    # to 1e-11 x omega_ref, derivatives to 1e-8 of their largest.
+    _, _, s = chain_setup(n_tmd)
+    size = s.problem.band_size
+    tracker = BandTracker(s.ev, s.scenarios, size, 2e-3)
+    w = s.space.omega_ref_rad_per_s
+    for x in _walk(s):
+        got, ref = tracker.band(x), band(s.ev, x, s.scenarios, size)
+        np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-11 * w)
+        np.testing.assert_allclose(got.derivatives, ref.derivatives, rtol=0, atol=1e-8 * np.abs(ref.derivatives).max())
+    # the first call seeds every scenario by LAPACK; after it, steps of 2 % of the box are followed
+    # by Newton in (nearly) every scenario (3 TMDs: 1 of 714 fell back, measured)
+    after_seed = tracker.lapack_scenarios - len(s.scenarios)
+    assert 0 <= after_seed <= 0.01 * 6 * len(s.scenarios)
+
+
+def test_the_receptance_residues_rebuild_the_hosts_dynamic_compliance():
+    # G(l) = sum_k R_k / (l - lam_k) against a direct solve of (M l^2 + D l + K) at the TMD DOFs,
+    # at a point off the poles (1e-10 relative).
+    _, _, s = chain_setup(3)
+    hp = host_poles(s.ev, s.scenarios)
+    l = 1j * 1.7e3 + 20.0
+    G = np.einsum("sp,spab->sab", 1.0 / (l - hp.poles), hp.residues)
+    M, D, K = s.scenarios.host_stacks(s.host)
+    J = list(s.ev._host_dof)
+    direct = np.linalg.inv(M * l**2 + D * l + K)[:, J][:, :, J]
+    np.testing.assert_allclose(G, direct, rtol=1e-10, atol=0)
+
+
+def test_a_pole_cache_decomposes_each_host_once_and_keeps_the_scenario_order():
+    _, _, s = chain_setup(1)
+    cache = PoleCache(s.ev)
+    whole = cache.poles(s.scenarios)
+    rows = np.array([9, 2, 30, 2])
+    part = cache.poles(s.scenarios.subset(rows))
+    np.testing.assert_array_equal(part.poles, whole.poles[rows])
+    # 7 drift samples x tolerance corners share 7 hosts
+    assert len(cache._rows) == 7
+
+
+def test_a_large_step_or_a_coalescence_falls_back_to_lapack_and_stays_exact():
+    # The undamped 1-DOF host with a TMD at the exceptional point (Krenk's optimum, see
+    # test_band.py): the two band eigenvalues coalesce, where tracking cannot tell them apart. The
+    # tracker must hand that scenario to LAPACK and still return LAPACK's band.
+    w0, mu = 2 * np.pi * 10.0, 0.05
+    host = matrix_model(np.eye(1), np.zeros((1, 1)), np.array([[w0**2]]), np.zeros((1, 1)), dof_names=["q"])
+    spec = DesignSpec(reference_frequency_hz=10.0, uncertain=[], baselines={"enabled": False},
+                      tmds=[{"name": "t", "dof": "q", "mass_ratio": mu, "tuning_ratio": (0.8, 1.2),
+                             "damping_ratio": (0.05, 0.5)}],
+                      tolerances={"as_scenarios": False, "tuning_ratio": 0.0, "damping_ratio": 0.0})
+    s = setup(host, spec)
+    tracker = BandTracker(s.ev, s.scenarios, 2, 2e-3)
+    tracker.band(np.array([mu, 0.9, 0.1]))
+    seeded = tracker.lapack_scenarios
+    at_ep = np.array([mu, 1 / (1 + mu), np.sqrt(mu / (1 + mu))])
+    got, ref = tracker.band(at_ep), band(s.ev, at_ep, s.scenarios, 2)
+    assert tracker.lapack_scenarios > seeded
+    np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-12 * w0)
+
+
+def test_an_eigenvalue_the_tracker_missed_is_caught_by_lapack_and_solved_again(monkeypatch):
+    # Make the tracker blind to the top eigenvalue on its first use (it reports the second as the
+    # first): the band solve then believes a bound that LAPACK violates at its answer. The active
+    # set loop must see that, solve again (re-seeded by LAPACK), and end feasible on every scenario.
+    _, _, s = chain_setup(1)
+    real_band = BandTracker.band
+    calls = {"blind": 0}
+
+    def blind(self, x):
+        b = real_band(self, x)
+        if not hasattr(blind, "done"):
+            calls["blind"] += 1
+            lam = b.eigenvalues.copy()
+            lam[:, 0] = lam[:, 1]
+            return Band(lam, b.derivatives, b.partner)
+        return b
+
+    monkeypatch.setattr(BandTracker, "band", blind)
+    real_solve = band_module.BandProblem.solve_band
+
+    def once(self, *args, **kwargs):
+        sol = real_solve(self, *args, **kwargs)
+        blind.done = True
+        return sol
+
+    monkeypatch.setattr(band_module.BandProblem, "solve_band", once)
+    sol = s.problem.solve_active(s.scenarios, "min_max_growth", s.space.center())
+    growth = s.ev.growth(sol.x, s.scenarios)[0]
+    assert calls["blind"] > 0
+    assert growth.max() <= sol.growth_bound_per_s + 1e-6
+
+
+def test_tracking_does_not_change_the_designers_answer(monkeypatch):
+    # Same 8-DOF problem with tracked and with LAPACK bands: the same verified worst case (1e-6 1/s:
+    # both solves stop at IPOPT's tolerance on the same NLP) and design (1e-4 of the box).
+    import sys
+
+    host, spec, s = chain_setup(1)
+    assert s.problem.tracking
+    tracked = design_tmd(host, spec, QUIET)
+    setup_module = sys.modules["tmd_design.design.setup"]
+
+    class LapackBand(setup_module.BandProblem):
+        def __init__(self, *a, **k):
+            super().__init__(*a, **k, tracking=False)
+
+    monkeypatch.setattr(setup_module, "BandProblem", LapackBand)
+    plain = design_tmd(host, spec, QUIET)
+    assert tracked.verified and plain.verified
+    assert tracked.worst_case_growth_rate == pytest.approx(plain.worst_case_growth_rate, abs=1e-6)
+    width = s.space.upper - s.space.lower
+    assert np.max(np.abs(tracked.x - plain.x) / width) < 1e-4
