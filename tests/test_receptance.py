@@ -108,7 +108,9 @@ def test_a_pole_cache_decomposes_each_host_once_and_keeps_the_scenario_order():
 def test_a_large_step_or_a_coalescence_falls_back_to_lapack_and_stays_exact():
     # The undamped 1-DOF host with a TMD at the exceptional point (Krenk's optimum, see
     # test_band.py): the two band eigenvalues coalesce, where tracking cannot tell them apart. The
-    # tracker must hand that scenario to LAPACK and still return LAPACK's band.
+    # tracker must hand that scenario to LAPACK and still return LAPACK's band, to the accuracy a
+    # defective pair has (sqrt(machine eps) relative, see NOTES.md: LAPACK splits the double pair by
+    # 4e-7 of |lambda| here).
     w0, mu = 2 * np.pi * 10.0, 0.05
     host = matrix_model(np.eye(1), np.zeros((1, 1)), np.array([[w0**2]]), np.zeros((1, 1)), dof_names=["q"])
     spec = DesignSpec(reference_frequency_hz=10.0, uncertain=[], baselines={"enabled": False},
@@ -122,7 +124,7 @@ def test_a_large_step_or_a_coalescence_falls_back_to_lapack_and_stays_exact():
     at_ep = np.array([mu, 1 / (1 + mu), np.sqrt(mu / (1 + mu))])
     got, ref = tracker.band(at_ep), band(s.ev, at_ep, s.scenarios, 2)
     assert tracker.lapack_scenarios > seeded
-    np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-12 * w0)
+    np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=2e-8 * w0)
 
 
 def test_an_eigenvalue_the_tracker_missed_is_caught_by_lapack_and_solved_again(monkeypatch):
@@ -177,3 +179,30 @@ def test_tracking_does_not_change_the_designers_answer(monkeypatch):
     assert tracked.worst_case_growth_rate == pytest.approx(plain.worst_case_growth_rate, abs=1e-6)
     width = s.space.upper - s.space.lower
     assert np.max(np.abs(tracked.x - plain.x) / width) < 1e-4
+
+
+def test_a_host_mode_with_a_node_at_the_tmd_joins_the_band_unchanged():
+    # Three equal masses in a symmetric chain: the antisymmetric mode (1, 0, -1) has a node at the
+    # middle mass, where the TMD sits and where most of the damping acts, so it is the least damped
+    # mode and no TMD can touch it: an eigenvalue of every design (derivative 0), not a root of the
+    # receptance equation. It must be in the tracked band as LAPACK has it.
+    w0 = 2 * np.pi * 100.0
+    K = w0**2 * np.array([[2.0, -1.0, 0.0], [-1.0, 2.0, -1.0], [0.0, -1.0, 2.0]])
+    D = 2 * 0.002 * w0 * np.eye(3) + np.diag([0.0, 0.1 * w0, 0.0])
+    host = matrix_model(np.eye(3), D, K, np.zeros((3, 3)))
+    spec = DesignSpec(reference_frequency_hz=100 * np.sqrt(2.0), tmds=[{"name": "t", "dof": "q2"}],
+                      baselines={"enabled": False}, solver={"formulation": "band"},
+                      uncertain=[{"parameter": "stiffness_scale", "range": [0.9, 1.1], "samples": 3}])
+    s = setup(host, spec)
+    hp = host_poles(s.ev, s.scenarios)
+    assert np.all(hp.decoupled.sum(axis=1) == 2)  # the antisymmetric pair, in every scenario
+    antisymmetric = hp.poles[hp.decoupled & (hp.poles.imag > 0)]
+    np.testing.assert_allclose(np.abs(antisymmetric.imag), w0 * np.sqrt(2 * s.scenarios.uncertain[:, 0]), rtol=1e-4)
+    tracker = BandTracker(s.ev, s.scenarios, 2, 2e-3)
+    for x in _walk(s, steps=3):
+        got, ref = tracker.band(x), band(s.ev, x, s.scenarios, 2)
+        np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-11 * w0)
+        np.testing.assert_allclose(got.derivatives, ref.derivatives, rtol=0, atol=1e-8 * np.abs(ref.derivatives).max())
+    # it is the spectral abscissa, and with mass-proportional damping its real part is -c / 2m =
+    # -0.002 w0 whatever the drift (closed form)
+    np.testing.assert_allclose(got.eigenvalues[:, 0].real, -0.002 * w0, rtol=1e-9)

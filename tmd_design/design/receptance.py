@@ -14,6 +14,9 @@ l <- l - det X / tr(adj X X') per band eigenvalue (Jacobi's formula), O(n n_tmd^
 eigenvalue derivatives follow from the implicit function theorem,
 d l / dp = -tr(adj X dX/dp) / tr(adj X X') (the adjugate, since X is singular at an eigenvalue).
 
+A host mode with a node at every TMD DOF (zero residue) is not a root of det X but an eigenvalue
+of every design: such modes join the band as constants.
+
 Tracking is continuation: a :class:`BandTracker` is seeded by LAPACK (the coupled state matrix)
 at the solve's start and follows ``band + BUFFER`` eigenvalues per scenario from evaluation to
 evaluation. A scenario falls back to LAPACK (and is re-seeded) wherever Newton does not converge,
@@ -39,23 +42,39 @@ from .verify import Evaluator, state_matrices
 # size (measured, 3 TMDs on 20 DOFs: with 2 extra, an eigenvalue from below entered the band's
 # last slot within five design steps of 5 % of the box).
 BUFFER = 2
+# Up to this many eigenvalues (upper half plane) x n_tmd^2 (a Newton step costs about that per
+# eigenvalue), every one is tracked, so none can enter the band unseen. Measured on the FE disc's
+# 22-coordinate design model: lightly damped modes far apart in frequency share a real part to
+# 1e-5 omega_ref and overtake each other; with 6 tracked, a solve needed 4 LAPACK re-solves.
+TRACK_ALL_MAX = 32
 NEWTON_MAX_ITER = 40
 NEWTON_TOLERANCE = 1e-13  # relative step size that ends Newton
 MEET_TOLERANCE = 1e-7  # two tracked eigenvalues closer than this x omega_ref: back to LAPACK
 SUBSTEPS = (1, 4)  # continuation steps tried from the last design before falling back to LAPACK
 CORRECTOR_FLOOR = 1e-6  # x omega_ref: Newton corrections below this never count as a branch jump
 REAL_TOLERANCE = 1e-9  # |Im l| below this x omega_ref: a real eigenvalue, back to LAPACK
+DECOUPLED_TOLERANCE = 1e-10  # relative residue of a host mode the TMDs cannot see (a node at their DOFs)
 HOST_CONDITION_LIMIT = 1e8  # host eigenvector condition beyond which the pole sum is not trusted
 
 
 @dataclass(frozen=True)
 class HostPoles:
     """Host eigenvalues ``poles`` (S, 2n) [1/s] and receptance residues (S, 2n, n_tmd, n_tmd) at the
-    TMD DOFs; ``reliable`` (S,) is False where the host's eigenvectors are too ill-conditioned."""
+    TMD DOFs; ``reliable`` (S,) is False where the host's eigenvectors are too ill-conditioned;
+    ``decoupled`` (S, 2n) marks host modes with no amplitude at any TMD DOF (residue below
+    ``DECOUPLED_TOLERANCE`` of the largest): eigenvalues of every design, not roots of det X."""
 
     poles: np.ndarray
     residues: np.ndarray
     reliable: np.ndarray
+
+    @property
+    def decoupled(self) -> np.ndarray:
+        size = np.abs(self.residues).reshape(self.residues.shape[:2] + (-1,)).max(axis=2)
+        return size <= DECOUPLED_TOLERANCE * size.max(axis=1, keepdims=True)
+
+    def subset(self, rows: np.ndarray) -> "HostPoles":
+        return HostPoles(self.poles[rows], self.residues[rows], self.reliable[rows])
 
 
 def host_poles(ev: Evaluator, scen: ScenarioSet) -> HostPoles:
@@ -151,24 +170,40 @@ class BandTracker:
     """The band of one scenario set followed by Newton on the receptance equation (module doc).
 
     ``band(x)`` returns the same :class:`~.eigen_band.Band` as :func:`~.eigen_band.band` (LAPACK),
-    to Newton's accuracy, wherever the tracked set contains the band.
+    to Newton's accuracy, wherever the tracked set contains the band. Host modes with a node at
+    every TMD DOF are eigenvalues of every design (derivative 0) and join the band directly.
     """
 
     def __init__(self, ev: Evaluator, scen: ScenarioSet, size: int, cluster_gap: float,
                  poles: HostPoles | None = None) -> None:
         self.ev, self.scen, self.size, self.cluster_gap = ev, scen, size, cluster_gap
         self.hp = poles if poles is not None else host_poles(ev, scen)
-        self.width = min(size + max(BUFFER, size), ev.host.n_dof + ev.space.n_tmd)
         self.roots: np.ndarray | None = None
         self.lapack_scenarios = 0  # scenario evaluations that fell back to LAPACK (a diagnostic)
+        # the decoupled upper half-plane host poles of each scenario, padded with -inf
+        fixed = self.hp.decoupled & (self.hp.poles.imag >= 0)
+        count = int(fixed.sum(axis=1).max(initial=0))
+        n_upper = ev.host.n_dof + ev.space.n_tmd - count
+        track_all = n_upper * ev.space.n_tmd**2 <= TRACK_ALL_MAX
+        self.width = n_upper if track_all else min(size + max(BUFFER, size), n_upper)
+        self.fixed = np.full((len(scen), count), -np.inf + 0j)
+        for i in range(len(scen)):
+            f = self.hp.poles[i, fixed[i]]
+            self.fixed[i, : f.size] = f
 
     def _seed(self, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
-        """The ``width`` largest upper half-plane LAPACK eigenvalues of scenarios ``rows``."""
+        """The ``width`` largest upper half-plane LAPACK eigenvalues of scenarios ``rows`` that are
+        roots of det X (the decoupled host poles left out)."""
         M, D, K = (Z[0] for Z in self.ev.matrices(x, self.scen.subset(rows)))
         lam = eigenvalues(state_matrices(M, D, K))
-        idx = _upper_order(lam, M.shape[-1])[:, : self.width]
+        lam = np.take_along_axis(lam, _upper_order(lam, M.shape[-1]), axis=1)
+        if self.fixed.shape[1]:
+            w = self.ev.space.omega_ref_rad_per_s
+            near = np.abs(lam[:, :, None] - self.fixed[rows][:, None, :]).min(axis=2) <= MEET_TOLERANCE * w
+            # a decoupled pole is matched once; the rest keep their order
+            lam = np.take_along_axis(lam, np.argsort(near, axis=1, kind="stable"), axis=1)
         self.lapack_scenarios += rows.size
-        return np.take_along_axis(lam, idx, axis=1)
+        return lam[:, : self.width]
 
     def _correct(self, hp: HostPoles, lam: np.ndarray, m, k, c) -> tuple[np.ndarray, np.ndarray]:
         """Newton on det X = 0 from ``lam`` (S, K); (roots, converged per scenario)."""
@@ -190,7 +225,7 @@ class BandTracker:
         equal steps; (roots, accepted per row). A corrector larger than half its predictor step
         (plus a floor) may have jumped to another eigenvalue's branch: that row is not accepted."""
         w = self.ev.space.omega_ref_rad_per_s
-        hp = HostPoles(self.hp.poles[rows], self.hp.residues[rows], self.hp.reliable[rows])
+        hp = self.hp.subset(rows)
         scen = self.scen.subset(rows)
         lam, dlam, ok = self.roots[rows], self.derivatives[rows], hp.reliable.copy()
         for j in range(1, substeps + 1):
@@ -226,24 +261,24 @@ class BandTracker:
         ok &= sep.min(axis=(1, 2)) > MEET_TOLERANCE * w
         ok &= np.all(np.abs(lam.imag) > REAL_TOLERANCE * w, axis=1)
         bad = np.flatnonzero(~ok)
-        exact = None
-        if bad.size:  # LAPACK's band (with vectors) for those scenarios; the tracker restarts there
-            exact = band(self.ev, x, self.scen.subset(bad), self.width, self.cluster_gap)
-            lam[bad] = exact.eigenvalues
-            self.lapack_scenarios += bad.size
+        if bad.size:  # LAPACK eigenvalues for those scenarios, polished: the tracker restarts there
+            lam[bad] = self._correct(self.hp.subset(bad), self._seed(x, bad), m[bad], k[bad], c[bad])[0]
         lam = np.take_along_axis(lam, np.argsort(-lam.real, axis=1, kind="stable"), axis=1)
         dlam = self._derivatives(self.hp, lam, m, k, c, dm, dk, dc)
-        if exact is not None:
-            dlam[bad] = exact.derivatives
-        # an infinite derivative (an exactly double eigenvalue) takes LAPACK's vectors as well
-        redo = np.setdiff1d(np.flatnonzero(~np.all(np.isfinite(dlam), axis=(1, 2))), bad)
-        if redo.size:
-            again = band(self.ev, x, self.scen.subset(redo), self.width, self.cluster_gap)
-            lam[redo], dlam[redo] = again.eigenvalues, again.derivatives
-            self.lapack_scenarios += redo.size
         self.x, self.roots, self.derivatives = x.copy(), lam, dlam
-        lb = lam[:, : self.size]
-        return Band(lb, dlam[:, : self.size], clusters(lb, self.cluster_gap * w))
+        # the band: tracked roots and decoupled host poles (derivative 0), largest real parts first
+        allr = np.concatenate([lam, self.fixed], axis=1)
+        alld = np.concatenate([dlam, np.zeros(self.fixed.shape + (dlam.shape[2],), dtype=complex)], axis=1)
+        top = np.argsort(-allr.real, axis=1, kind="stable")[:, : self.size]
+        lb = np.take_along_axis(allr, top, axis=1)
+        db = np.take_along_axis(alld, top[:, :, None], axis=1)
+        # an infinite derivative (an exactly double eigenvalue) takes LAPACK's vectors instead
+        redo = np.flatnonzero(~np.all(np.isfinite(db), axis=(1, 2)))
+        if redo.size:
+            exact = band(self.ev, x, self.scen.subset(redo), self.size, self.cluster_gap)
+            lb[redo], db[redo] = exact.eigenvalues, exact.derivatives
+            self.lapack_scenarios += redo.size
+        return Band(lb, db, clusters(lb, self.cluster_gap * w))
 
     @staticmethod
     def _derivatives(hp: HostPoles, lam, m, k, c, dm, dk, dc) -> np.ndarray:
