@@ -40,6 +40,13 @@ def _run(key: int) -> tuple[str, Any]:
     return _outcome(_CALLS[key])
 
 
+def _share_cores(threads: int) -> None:
+    """Worker initialiser: this worker's share of the cores for its LAPACK and BLAS threads."""
+    from .stability import set_threads
+
+    set_threads(threads)
+
+
 def _value(outcome: tuple[str, Any]) -> Any:
     kind, value = outcome
     if kind == "error":
@@ -54,7 +61,8 @@ def fork_map(calls: Sequence[Callable[[], Any]]) -> list:
     keys = [next(_KEYS) for _ in calls]
     _CALLS.update(zip(keys, calls))
     try:
-        with mp.get_context("fork").Pool(min(cores(), len(calls))) as pool:
+        workers = min(cores(), len(calls))
+        with mp.get_context("fork").Pool(workers, _share_cores, (max(1, cores() // workers),)) as pool:
             outcomes = pool.map(_run, keys, chunksize=1)
     finally:
         for k in keys:
@@ -74,7 +82,8 @@ class Background:
         key = next(_KEYS)
         _CALLS[key] = call
         try:
-            self._pool = mp.get_context("fork").Pool(1)  # the worker is forked here, with the call
+            # the worker is forked here, with the call; it shares the cores with this process
+            self._pool = mp.get_context("fork").Pool(1, _share_cores, (max(1, cores() // 2),))
             self._async = self._pool.apply_async(_run, (key,))
         finally:
             _CALLS.pop(key, None)

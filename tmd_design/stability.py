@@ -35,6 +35,9 @@ _POOL: ThreadPoolExecutor | None = None
 _BLAS: ThreadpoolController | None = None
 
 
+_THREADS: int | None = None  # set_threads: this process's share of the cores (forked workers)
+
+
 def _forget_pool() -> None:
     # A forked child inherits the pool object but not its threads: it must make its own.
     global _POOL, _BLAS
@@ -44,10 +47,25 @@ def _forget_pool() -> None:
 os.register_at_fork(after_in_child=_forget_pool)
 
 
+def set_threads(count: int) -> None:
+    """Use at most ``count`` threads for LAPACK batches in this process (and as many BLAS threads).
+
+    For forked workers that share the cores with their siblings: two workers with two threads
+    each (and OpenBLAS's spinning threads on top) made a 64-DOF design's parallel starts take
+    7-30 s from run to run; one thread each, 7 s every time.
+    """
+    global _THREADS, _POOL, _BLAS_LIMIT
+    _THREADS, _POOL = max(1, int(count)), None
+    _BLAS_LIMIT = _blas().limit(limits=_THREADS, user_api="blas")
+
+
+_BLAS_LIMIT = None  # the limit set by set_threads, kept alive for the process's life
+
+
 def _pool() -> ThreadPoolExecutor:
     global _POOL
     if _POOL is None:
-        _POOL = ThreadPoolExecutor(max(1, min(len(os.sched_getaffinity(0)), 8)))
+        _POOL = ThreadPoolExecutor(_THREADS or max(1, min(len(os.sched_getaffinity(0)), 8)))
     return _POOL
 
 

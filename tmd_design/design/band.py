@@ -181,6 +181,7 @@ class BandProblem:
         """The band solve on the active scenarios (see :meth:`solve_active`), polished by the
         lifted band where it stalled or ends at a coalescence."""
         first, g = self._solve_active(scen, objective, x0, margin_per_s, warm)
+        first = replace(first, scenario_growth=g)
         active = self._near_active(g)
         if first.success and not self._coalescing(scen.subset(active), first.x):
             return first
@@ -241,7 +242,9 @@ class BandProblem:
     def _better(self, scen, objective, margin_per_s, a: NLPSolution, b: NLPSolution) -> NLPSolution:
         """Of two solutions, the better by LAPACK on every scenario (min_mass: feasible, then lighter);
         iterations and time add up, since both were spent."""
-        wa, wb = (float(self.ev.worst(s.x, scen)[0]) for s in (a, b))
+        ga, gb = a.scenario_growth, self.ev.growth(b.x, scen)[0]
+        wa, wb = float(ga.max()), float(gb.max())
+        b = replace(b, scenario_growth=gb)
         if objective == "min_max_growth":
             pick = b if wb < wa - 1e-9 else a
         else:

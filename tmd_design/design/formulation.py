@@ -303,6 +303,9 @@ class NLPSolution:
     objective: float
     n_scenarios: int
     w: np.ndarray = field(repr=False)
+    # LAPACK spectral abscissa [1/s] at x of every scenario the solve was given, where the solve
+    # computed it anyway (the band solve's last check): callers reuse it instead of recomputing
+    scenario_growth: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def primal_feasible(self) -> bool:

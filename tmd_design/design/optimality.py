@@ -31,12 +31,20 @@ AGREEMENT = 1e-3  # starts ending within this distance (unit box, max norm) of t
 
 @dataclass(frozen=True)
 class ScreenedBest:
-    """The best screened point for an objective, checked on the scenarios and the dense grid."""
+    """The best screened point for an objective, checked on the scenarios and the dense grid.
+
+    ``dense_checked=False``: a lower bound of its dense worst case (the screening's own, or its
+    worst case on the optimisation scenarios: exact LAPACK values on part of the scenarios) already
+    shows it cannot beat the design by more than the tolerance, so the dense check was skipped and
+    ``worst_case_growth_rate`` is that lower bound (the gap to it is then an upper bound of the
+    true gap, and ``candidates_checked`` counts the scenario checks made: 0 where the screening's
+    bound decided)."""
 
     x: np.ndarray
     worst_case_growth_rate: float
     mass_ratio: float
     candidates_checked: int
+    dense_checked: bool = True
 
 
 @dataclass(frozen=True)
@@ -65,17 +73,23 @@ def _mass(s: Setup, x: np.ndarray) -> float:
 
 
 def best_screened(s: Setup, screening: BoxScreening, objective: str, limit: float, lapack,
-                  max_checks: int = 8) -> ScreenedBest | None:
+                  max_checks: int = 8, design_worst: float | None = None, tol: float = 0.0) -> ScreenedBest | None:
     """Branch and bound over the screening: candidates in order of promise, each checked on the
     scenarios (exact) and, once no other can beat it, on the dense grid; None if none qualifies.
 
     ``min_max_growth``: lowest worst case, candidates in ascending lower bound until the bound
-    exceeds the best found. ``min_mass``: lightest point whose full check meets ``limit``, among the
-    points whose lower bound does (a point failing its lower bound cannot be feasible).
+    exceeds the best found; the checks stop where the lower bounds (the screening's, then the
+    scenarios') are not below ``design_worst - tol``: that point cannot beat the design (see
+    :class:`ScreenedBest`).
+    ``min_mass``: lightest point whose full check meets ``limit``, among the points whose lower
+    bound does (a point failing its lower bound cannot be feasible).
     """
     X, lb = screening.X, screening.lower_bound_per_s
     if objective == "min_max_growth":
         order, best, best_x, n = np.argsort(lb), np.inf, None, 0
+        if design_worst is not None and lb[order[0]] >= design_worst - tol:
+            i = order[0]  # no screened point can beat the design: its bound is the record
+            return ScreenedBest(X[i], float(lb[i]), _mass(s, X[i]), 0, dense_checked=False)
         for i in order[:max_checks]:
             if lb[i] >= best:
                 break
@@ -85,6 +99,8 @@ def best_screened(s: Setup, screening: BoxScreening, objective: str, limit: floa
                 best, best_x = w, X[i]
         if best_x is None:
             return None
+        if design_worst is not None and best >= design_worst - tol:
+            return ScreenedBest(best_x, best, _mass(s, best_x), n, dense_checked=False)
         v = lapack(s.verify, best_x, s.scenarios)
         return ScreenedBest(best_x, v.worst_case_growth_rate, _mass(s, best_x), n)
     mass = X[:, s.space.kind_index("mass_ratio")].sum(axis=1)

@@ -107,7 +107,10 @@ class _Candidate:
 
     def __init__(self, s: Setup, sol: NLPSolution, clock: Clock) -> None:
         self.s, self.sol, self.clock = s, sol, clock
-        self.scenario_growth = clock.lapack(s.ev.growth, sol.x, s.scenarios)[0]
+        g = sol.scenario_growth
+        if g is None or len(g) != len(s.scenarios):
+            g = clock.lapack(s.ev.growth, sol.x, s.scenarios)[0]
+        self.scenario_growth = g
         self.scenario_worst = float(self.scenario_growth.max())
         self._v: Verification | None = None
 

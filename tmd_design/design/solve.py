@@ -24,7 +24,7 @@ from .optimise import FEASIBILITY_SLACK_PER_S, Clock, converged, optimise, solve
 from .result import BaselineResult, DesignResult
 from .scenarios import ScenarioSet
 from .setup import Setup, setup
-from .optimality import assess, best_screened, better_start
+from .optimality import assess, best_screened, better_start, tolerance
 from .starts import screen_box, screened_starts
 from .verify import Verification, sensitivity
 
@@ -80,9 +80,12 @@ def _recover(s: Setup, objective: str, found: tuple, candidates, options: RunOpt
     return chosen[:4] + (found[4] + again[4],)
 
 
-def _screened(s: Setup, objective: str, screening, clock: Clock):
+def _screened(s: Setup, objective: str, screening, clock: Clock, found: tuple):
+    """The best screened point, dense-checked only where it could beat the found design."""
     limit = -s.spec.margin_per_s + FEASIBILITY_SLACK_PER_S
-    return best_screened(s, screening, objective, limit, clock.lapack)
+    worst = float(found[1].worst_case_growth_rate)
+    tol = tolerance(s, objective, worst, float(np.sum(found[0].x[s.space.kind_index("mass_ratio")])))
+    return best_screened(s, screening, objective, limit, clock.lapack, design_worst=worst, tol=tol)
 
 
 def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignResult | None = None,
@@ -109,7 +112,7 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
     notes: list[str] = []
     if objective == "min_max_growth":
         found = optimise(s, objective, x_starts, options, clock, witness)
-        screened = _screened(s, objective, screening, clock) if report and screening is not None else None
+        screened = _screened(s, objective, screening, clock, found) if report and screening is not None else None
         if screened is not None:
             found = _recover(s, objective, found, [(screened.x, screened.worst_case_growth_rate)], options, clock)
         sol, v, scen, rounds, log = found
@@ -134,7 +137,7 @@ def run_objective(s: Setup, objective: str, options: RunOptions, minmax: DesignR
     if minmax.worst_case_growth_rate > limit:
         return _infeasible(s, objective, minmax, clock, t0, notes, baselines, report)
     found = optimise(s, objective, np.vstack([minmax.x[None], x_starts[:-1]]), options, clock)
-    screened = _screened(s, objective, screening, clock) if report and screening is not None else None
+    screened = _screened(s, objective, screening, clock, found) if report and screening is not None else None
     if screened is not None:
         found = _recover(s, objective, found, [(screened.x, screened.worst_case_growth_rate)], options, clock)
     sol, v, scen, rounds, log = found

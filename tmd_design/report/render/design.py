@@ -26,7 +26,8 @@ def optimality_summary(o) -> dict | None:
         "search": o.search, "passed": bool(o.passed), "reason": o.reason, "screened_points": int(o.screened_points),
         "screened_best": None if sb is None else {
             "x": [float(v) for v in sb.x], "worst_case_growth_rate_per_s": float(sb.worst_case_growth_rate),
-            "total_mass_ratio": float(sb.mass_ratio), "candidates_checked": int(sb.candidates_checked)},
+            "total_mass_ratio": float(sb.mass_ratio), "candidates_checked": int(sb.candidates_checked),
+            "dense_checked": bool(sb.dense_checked)},
         f"gap_to_screened{sfx}": o.gap_to_screened,
         f"gap_to_baselines{sfx}": dict(o.gap_to_baselines),
         f"tolerance{sfx}": float(o.tolerance),
@@ -241,7 +242,9 @@ def optimality_markdown(r) -> list[str]:
             f"design. Gaps are this design's {what} minus the other's [{unit}]; positive means the other is "
             f"better (tolerance {o.tolerance:.3g}).", "", "| compared with | gap |", "|---|---|"]
     if sb is not None:
-        rows.append(f"| best screened point {[round(float(v), 4) for v in sb.x]} (verified) | {o.gap_to_screened:+.4g} |")
+        how = ("verified" if sb.dense_checked else "its worst case on the optimisation scenarios, a lower bound: "
+               "it cannot beat this design, so it was not checked on the dense grid")
+        rows.append(f"| best screened point {[round(float(v), 4) for v in sb.x]} ({how}) | {o.gap_to_screened:+.4g} |")
     rows += [f"| baseline `{k}` | {v:+.4g} |" for k, v in o.gap_to_baselines.items()]
     verdict = ("**passed**: no screened point or baseline is better" if o.passed and "beaten" not in o.reason
                else f"**{'reported only (local search)' if o.passed else 'FAILED'}**: {o.reason}")
