@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import pickle
 
 import numpy as np
@@ -164,3 +165,23 @@ def test_forked_calls_return_in_order_and_raise_as_in_line():
         Background(fails).result()
     with pytest.raises(ValueError, match="bad scenario"):
         fork_map([lambda: 1, fails])
+
+
+def test_forked_workers_share_the_cores_instead_of_each_taking_all():
+    # Two workers on two cores with two LAPACK threads each (and OpenBLAS's own on top) contended:
+    # a 64-DOF design's parallel starts varied from 7 to 30 s. Each worker gets cores // workers.
+    from threadpoolctl import threadpool_info
+
+    from tmd_design import stability
+    from tmd_design.forking import cores, fork_map
+
+    def threads():
+        blas = [p["num_threads"] for p in threadpool_info() if p["user_api"] == "blas"]
+        return stability._pool()._max_workers, max(blas)
+
+    got = fork_map([threads, threads])
+    if cores() < 2:
+        pytest.skip("one core: the calls run in line")
+    share = max(1, cores() // 2)
+    assert got == [(share, share), (share, share)]
+    assert stability._pool()._max_workers == min(len(os.sched_getaffinity(0)), 8)  # the parent keeps its own
