@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import krenk_problem
 
 from tmd_design.design import design_tmd
 from tmd_design.design.eigen_band import band
@@ -76,12 +77,7 @@ def test_the_optimum_at_a_coalescence_is_found_by_the_band_designer():
     # (Krenk, J. Appl. Mech. 72 (2005) 936; there the characteristic polynomial is a perfect square).
     # The epigraph on the eigenvalues has a cusp there; the lifted polish must reach it.
     w0, mu = 2 * np.pi * 10.0, 0.05
-    host = matrix_model(np.eye(1), np.zeros((1, 1)), np.array([[w0**2]]), np.zeros((1, 1)), dof_names=["q"])
-    spec = DesignSpec(reference_frequency_hz=10.0, uncertain=[], baselines={"enabled": False},
-                      tmds=[{"name": "t", "dof": "q", "mass_ratio": mu, "tuning_ratio": (0.8, 1.2),
-                             "damping_ratio": (0.05, 0.5)}],
-                      tolerances={"as_scenarios": False, "tuning_ratio": 0.0, "damping_ratio": 0.0},
-                      solver={"formulation": "band"})
+    host, spec = krenk_problem(w0, mu, solver={"formulation": "band"})
     r = design_tmd(host, spec, QUIET)
     exact = -0.5 * np.sqrt(mu / (1 + mu)) * w0
     assert r.verified and r.worst_case_growth_rate == pytest.approx(exact, rel=1e-6)

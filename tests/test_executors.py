@@ -9,18 +9,24 @@ import numpy as np
 import pytest
 
 from tmd_design.build import attach
-from tmd_design.executors import (DaskExecutor, ProcessExecutor, SerialExecutor, chunk_rows, make_executor,
-                                  spectral_abscissa_batch)
+from tmd_design.executors import (
+    DaskExecutor,
+    ProcessExecutor,
+    SerialExecutor,
+    chunk_rows,
+    make_executor,
+    spectral_abscissa_batch,
+)
 from tmd_design.models import friction_oscillator, matrix_model
 from tmd_design.montecarlo import run_monte_carlo
 from tmd_design.parameters import ParameterSpace
 from tmd_design.progress import RunOptions
 from tmd_design.recipe import ModelRecipe, recipe_from_space
 from tmd_design.report.render import monte_carlo as render
+from tmd_design.seed_study.hosts import shipped_host
 from tmd_design.spec.model import TMDSpec
 from tmd_design.spec.montecarlo import MonteCarloSpec
 from tmd_design.stability import neutral_tolerance, spectral_abscissa
-from tmd_design.seed_study.hosts import shipped_host
 
 HIGH_EDGE = shipped_host("brake_moan_260hz")
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import krenk_problem
 
 from tmd_design.design import band as band_module
 from tmd_design.design import design_tmd
@@ -112,12 +113,7 @@ def test_a_large_step_or_a_coalescence_falls_back_to_lapack_and_stays_exact():
     # defective pair has (sqrt(machine eps) relative, see NOTES.md: LAPACK splits the double pair by
     # 4e-7 of |lambda| here).
     w0, mu = 2 * np.pi * 10.0, 0.05
-    host = matrix_model(np.eye(1), np.zeros((1, 1)), np.array([[w0**2]]), np.zeros((1, 1)), dof_names=["q"])
-    spec = DesignSpec(reference_frequency_hz=10.0, uncertain=[], baselines={"enabled": False},
-                      tmds=[{"name": "t", "dof": "q", "mass_ratio": mu, "tuning_ratio": (0.8, 1.2),
-                             "damping_ratio": (0.05, 0.5)}],
-                      tolerances={"as_scenarios": False, "tuning_ratio": 0.0, "damping_ratio": 0.0})
-    s = setup(host, spec)
+    s = setup(*krenk_problem(w0, mu))
     tracker = BandTracker(s.ev, s.scenarios, 2, 2e-3)
     tracker.band(np.array([mu, 0.9, 0.1]))
     seeded = tracker.lapack_scenarios

@@ -44,7 +44,6 @@ from .scenarios import ScenarioSet
 from .unitbox import UnitBox
 from .verify import Evaluator
 
-
 POLISH_SCENARIOS = 16  # most scenarios the lifted polish carries
 # A band solve that has not converged by then is stalling at a coalescence (measured: the band
 # NLP converges in 15-65 iterations elsewhere): the lifted polish takes over.
