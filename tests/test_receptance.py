@@ -202,3 +202,21 @@ def test_a_host_mode_with_a_node_at_the_tmd_joins_the_band_unchanged():
     # it is the spectral abscissa, and with mass-proportional damping its real part is -c / 2m =
     # -0.002 w0 whatever the drift (closed form)
     np.testing.assert_allclose(got.eigenvalues[:, 0].real, -0.002 * w0, rtol=1e-9)
+
+
+def test_a_host_at_its_own_coalescence_is_left_to_lapack():
+    # K = w0^2 [[1, 1], [0, 1]] (unit masses, a small damping) is a Jordan block: the host's two
+    # modes coincide and are defective, its eigenvectors are (numerically) dependent and the pole
+    # sum cannot be trusted. The tracker must mark it and give LAPACK's band, values and derivatives.
+    w0 = 2 * np.pi * 50.0
+    host = matrix_model(np.eye(2), 0.01 * w0 * np.eye(2), w0**2 * np.array([[1.0, 1.0], [0.0, 1.0]]),
+                        np.zeros((2, 2)))
+    spec = DesignSpec(reference_frequency_hz=50.0, tmds=[{"name": "t", "dof": "q1"}], baselines={"enabled": False},
+                      uncertain=[{"parameter": "stiffness_scale", "range": [0.9, 1.1], "samples": 3}])
+    s = setup(host, spec)
+    assert not host_poles(s.ev, s.scenarios).reliable.any()
+    tracker = BandTracker(s.ev, s.scenarios, 3, 2e-3)
+    for x in _walk(s, steps=2):
+        got, ref = tracker.band(x), band(s.ev, x, s.scenarios, 3)
+        np.testing.assert_array_equal(got.eigenvalues, ref.eigenvalues)
+        np.testing.assert_array_equal(got.derivatives, ref.derivatives)

@@ -54,7 +54,10 @@ SUBSTEPS = (1, 4)  # continuation steps tried from the last design before fallin
 CORRECTOR_FLOOR = 1e-6  # x omega_ref: Newton corrections below this never count as a branch jump
 REAL_TOLERANCE = 1e-9  # |Im l| below this x omega_ref: a real eigenvalue, back to LAPACK
 DECOUPLED_TOLERANCE = 1e-10  # relative residue of a host mode the TMDs cannot see (a node at their DOFs)
-HOST_CONDITION_LIMIT = 1e8  # host eigenvector condition beyond which the pole sum is not trusted
+# Host eigenvector condition number beyond which the pole sum is not trusted: G then carries
+# relative errors of about cond x 1e-16, and a host close to its own coalescence (a drift sample
+# near the bare host's critical value) has cond ~ 1 / (relative separation of the pair).
+HOST_CONDITION_LIMIT = 1e6
 
 
 @dataclass(frozen=True)
@@ -272,8 +275,9 @@ class BandTracker:
         top = np.argsort(-allr.real, axis=1, kind="stable")[:, : self.size]
         lb = np.take_along_axis(allr, top, axis=1)
         db = np.take_along_axis(alld, top[:, :, None], axis=1)
-        # an infinite derivative (an exactly double eigenvalue) takes LAPACK's vectors instead
-        redo = np.flatnonzero(~np.all(np.isfinite(db), axis=(1, 2)))
+        # LAPACK's band with its vectors where the pole sum is not trusted (ill-conditioned host
+        # eigenvectors) or a derivative is infinite (an exactly double eigenvalue)
+        redo = np.flatnonzero(~np.all(np.isfinite(db), axis=(1, 2)) | ~self.hp.reliable)
         if redo.size:
             exact = band(self.ev, x, self.scen.subset(redo), self.size, self.cluster_gap)
             lb[redo], db[redo] = exact.eigenvalues, exact.derivatives
