@@ -38,10 +38,8 @@ BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
     "end_to_end": ("bench_end_to_end.py", [], ["--quick"], 1800),
     "certificates": ("bench_certificates.py", ["--repeats", "5"], ["--repeats", "1", "--no-lmi"], 900),
     "monte_carlo": ("bench_monte_carlo.py", ["--repeats", "3"], ["--repeats", "1", "--samples", "20000"], 900),
-    "designer_scaling": ("bench_designer_scaling.py", [], ["--quick"], 6 * 3600),
-    "designer_scaling_parallel": ("bench_designer_scaling.py", ["--sizes", "2", "4", "8", "16", "32", "--sizes-3",
-                                                                "--crossover", "--repeats", "1", "--timeout", "300"],
-                                  ["--quick"], 3600),
+    # a contender slower than 300 s is reported as a timeout (the target is the designer's ratio to it)
+    "designer_scaling": ("bench_designer_scaling.py", ["--timeout", "300"], ["--quick"], 6 * 3600),
     "fuzz_inputs": ("fuzz_inputs.py", [], ["--per-problem", "20"], 900),
     "fe": ("bench_fe.py", ["--repeats", "2"], ["--repeats", "1"], 3600),
 }
@@ -316,9 +314,13 @@ def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
             cells.append("-")
         body.append(cells)
         if des.get("status") == "ok" and c.get("slsqp_centre", {}).get("status") == "ok":
+            de = c.get("differential_evolution", {})
+            vs_de = (f"{des['median_time_s'] / de['median_time_s']:.3f}" if de.get("status") == "ok"
+                     else f"< {des['median_time_s'] / d['setup']['timeout_s']:.3f} (DE {de.get('status', 'not run')})")
             heads.append(f"designer vs SLSQP (centre), {row['size']} DOFs, {row['n_tmd']} TMD(s): time ratio "
                          f"{des['median_time_s'] / c['slsqp_centre']['median_time_s']:.2f}, worst case "
-                         f"{des['worst_case_growth_rate'] - c['slsqp_centre']['worst_case_growth_rate']:+.4f} 1/s")
+                         f"{des['worst_case_growth_rate'] - c['slsqp_centre']['worst_case_growth_rate']:+.4f} 1/s; "
+                         f"time ratio to differential_evolution {vs_de}")
     txt = ("Chain hosts, stiffness_scale drift [0.9, 1.1] x 21 Chebyshev samples, tolerance corners, one subprocess "
            "per run (time limit " + f"{d['setup']['timeout_s']:.0f} s), interleaved repeats, medians. Each cell: median "
            "time, the worst case on the designer's dense LAPACK grid (and its excess over the best contender). The "
@@ -387,13 +389,6 @@ def sec_fe(d: dict) -> tuple[str, list[str]]:
             + table(["measure", *cols], rows), head)
 
 
-def sec_designer_scaling_parallel(d: dict) -> tuple[str, list[str]]:
-    txt, heads = sec_designer_scaling(d)
-    return ("The one-TMD rows of section 8 again after the designer's multistart IPOPT solves moved to forked "
-            "workers (hosts of 6 DOFs or more; the answers are those of a serial run, tested), one repeat each, "
-            "on a machine running nothing else.\n\n" + txt, [f"(parallel starts) {h}" for h in heads])
-
-
 SECTIONS = {
     "design_baselines": ("1. Robust design on the shipped brake-moan problem", sec_design_baselines),
     "design": ("1b. Designer vs DE and grids on both calibrated hosts (bench_design.py)", sec_design),
@@ -404,7 +399,6 @@ SECTIONS = {
     "certificates": ("6. Stability certificates", sec_certificates),
     "monte_carlo": ("7. Monte Carlo executors", sec_monte_carlo),
     "designer_scaling": ("8. The designer against strong contenders on large hosts", sec_designer_scaling),
-    "designer_scaling_parallel": ("8b. The designer with its starts in parallel (one TMD)", sec_designer_scaling_parallel),
     "fuzz_inputs": ("9. Malformed inputs", sec_fuzz_inputs),
     "fe": ("10. Finite-element model (CEA, design, full-model verification)", sec_fe),
 }

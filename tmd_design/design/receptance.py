@@ -54,16 +54,17 @@ SUBSTEPS = (1, 4)  # continuation steps tried from the last design before fallin
 CORRECTOR_FLOOR = 1e-6  # x omega_ref: Newton corrections below this never count as a branch jump
 REAL_TOLERANCE = 1e-9  # |Im l| below this x omega_ref: a real eigenvalue, back to LAPACK
 DECOUPLED_TOLERANCE = 1e-10  # relative residue of a host mode the TMDs cannot see (a node at their DOFs)
-# Host eigenvector condition number beyond which the pole sum is not trusted: G then carries
-# relative errors of about cond x 1e-16, and a host close to its own coalescence (a drift sample
-# near the bare host's critical value) has cond ~ 1 / (relative separation of the pair).
-HOST_CONDITION_LIMIT = 1e6
+# Relative error of the pole sum against a direct solve beyond which a host is left to LAPACK (a
+# host close to its own coalescence has nearly dependent eigenvectors, and the sum loses digits).
+POLE_SUM_TOLERANCE = 1e-10
+EIGENVALUE_CONDITION_LIMIT = 1e10
 
 
 @dataclass(frozen=True)
 class HostPoles:
     """Host eigenvalues ``poles`` (S, 2n) [1/s] and receptance residues (S, 2n, n_tmd, n_tmd) at the
-    TMD DOFs; ``reliable`` (S,) is False where the host's eigenvectors are too ill-conditioned;
+    TMD DOFs; ``reliable`` (S,) is False where the pole sum misses a direct solve (nearly dependent host
+    eigenvectors);
     ``decoupled`` (S, 2n) marks host modes with no amplitude at any TMD DOF (residue below
     ``DECOUPLED_TOLERANCE`` of the largest): eigenvalues of every design, not roots of det X."""
 
@@ -92,8 +93,21 @@ def host_poles(ev: Evaluator, scen: ScenarioSet) -> HostPoles:
     J = np.array(ev._host_dof)
     left = np.linalg.solve(M[first].transpose(0, 2, 1), W[:, :, n:].transpose(0, 2, 1)).transpose(0, 2, 1)  # W2 M^-1
     R = V[:, J, :].transpose(0, 2, 1)[:, :, :, None] * left[:, :, J][:, :, None, :]
-    cond = np.linalg.norm(V, ord=2, axis=(1, 2)) * np.linalg.norm(W, ord=2, axis=(1, 2))
-    return HostPoles(lam[inverse], R[inverse], (cond < HOST_CONDITION_LIMIT)[inverse])
+    # Trust the pole sum where it reproduces a direct solve of P(l) at two points near the band
+    # (off the lightly damped poles). The eigenvector matrix's condition number is no measure: a
+    # reduced FE host's frequency range alone makes it 7e7 while its pole sum is exact to 1e-13.
+    w = ev.space.omega_ref_rad_per_s
+    error = np.zeros(len(first))
+    for l in (w * (0.05 + 0.93j), w * (0.05 + 1.13j)):
+        direct = np.linalg.inv(M[first] * l**2 + D[first] * l + K[first])[:, J][:, :, J]
+        pole_sum = np.einsum("sp,spab->sab", 1.0 / (l - lam), R)
+        scale = np.abs(direct).max(axis=(1, 2))
+        error = np.maximum(error, np.abs(pole_sum - direct).max(axis=(1, 2)) / scale)
+    # and where no host eigenvalue is (nearly) defective: eigenvalue condition numbers
+    # ||w_k|| ||v_k|| (w_k v_k = 1) of 1e17 for a Jordan block, below 1e7 on the FE host
+    kappa = (np.linalg.norm(W, axis=2) * np.linalg.norm(V, axis=1)).max(axis=1)
+    ok = (error <= POLE_SUM_TOLERANCE) & (kappa <= EIGENVALUE_CONDITION_LIMIT)
+    return HostPoles(lam[inverse], R[inverse], ok[inverse])
 
 
 class PoleCache:
