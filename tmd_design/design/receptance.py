@@ -18,11 +18,13 @@ A host mode with a node at every TMD DOF (zero residue) is not a root of det X b
 of every design: such modes join the band as constants.
 
 Tracking is continuation: a :class:`BandTracker` is seeded by LAPACK (the coupled state matrix)
-at the solve's start and follows ``band + BUFFER`` eigenvalues per scenario from evaluation to
-evaluation. A scenario falls back to LAPACK (and is re-seeded) wherever Newton does not converge,
-two tracked eigenvalues meet (a collision or a coalescence, where LAPACK's pair is the reliable
-answer), one becomes real (its real partner is not tracked) or the host's eigenvectors are
-ill-conditioned. An eigenvalue outside the tracked set that overtakes the band is not seen by
+at the solve's start and follows the band and as many eigenvalues again (every eigenvalue on a
+small model, ``TRACK_ALL_MAX``) per scenario from evaluation to evaluation, by predictor-corrector
+continuation. A scenario falls back to LAPACK (and is re-seeded) wherever Newton does not converge
+or jumps branch, two tracked eigenvalues meet (a collision or a coalescence, where LAPACK's pair
+is the reliable answer) or one becomes real (its real partner is not tracked); a host whose pole
+sum misses a direct solve of P(l), or has a (nearly) defective eigenvalue, is left to LAPACK
+entirely. An eigenvalue outside the tracked set that overtakes the band is not seen by
 the tracker: the band solve's caller re-checks every answer with LAPACK (see
 :meth:`.band.BandProblem.solve_active`), so a miss costs a re-solve, never a wrong answer.
 """
