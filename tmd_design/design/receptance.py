@@ -262,6 +262,9 @@ class BandTracker:
     def band(self, x: np.ndarray) -> Band:
         """Band eigenvalues of design ``x`` in every scenario, with their design derivatives."""
         x = np.asarray(x, dtype=float)
+        if not self.hp.reliable.any():  # nothing to track: LAPACK's band, without the overhead
+            self.lapack_scenarios += len(self.scen)
+            return band(self.ev, x, self.scen, self.size, self.cluster_gap)
         S = len(self.scen)
         w = self.ev.space.omega_ref_rad_per_s
         m, k, c, dm, dk, dc = tmd_si_derivatives(self.ev, x, self.scen)
@@ -279,7 +282,7 @@ class BandTracker:
         sep = np.where(np.eye(self.width, dtype=bool), np.inf, np.abs(lam[:, :, None] - lam[:, None, :]))
         ok &= sep.min(axis=(1, 2)) > MEET_TOLERANCE * w
         ok &= np.all(np.abs(lam.imag) > REAL_TOLERANCE * w, axis=1)
-        bad = np.flatnonzero(~ok)
+        bad = np.flatnonzero(~ok & self.hp.reliable)  # unreliable hosts take LAPACK's band below
         if bad.size:  # LAPACK eigenvalues for those scenarios, polished: the tracker restarts there
             lam[bad] = self._correct(self.hp.subset(bad), self._seed(x, bad), m[bad], k[bad], c[bad])[0]
         lam = np.take_along_axis(lam, np.argsort(-lam.real, axis=1, kind="stable"), axis=1)
