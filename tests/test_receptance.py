@@ -167,7 +167,7 @@ def test_tracking_does_not_change_the_designers_answer(monkeypatch):
 
     class LapackBand(setup_module.BandProblem):
         def __init__(self, *a, **k):
-            super().__init__(*a, **k, tracking=False)
+            super().__init__(*a, **{**k, "tracking": False})
 
     monkeypatch.setattr(setup_module, "BandProblem", LapackBand)
     plain = design_tmd(host, spec, QUIET)

@@ -66,6 +66,13 @@ def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
     return Setup(host, spec, space, axes, corners, scen, counts, ev, problem, dense, dense_nominal)
 
 
+# Host + TMD DOFs from which the band eigenvalues are tracked through the receptance: below, a
+# LAPACK band is cheap and tracking's fallbacks cost more than they save (measured, designer with
+# one TMD: 0.83-1.69 s tracked against 0.55-1.62 s with LAPACK bands at 3-7 DOFs; one 8-DOF start
+# 0.17 s tracked, 0.35 s with LAPACK).
+TRACKING_MIN_DOF = 8
+
+
 def formulation(ev: Evaluator, spec: DesignSpec, n_slots: int, fo: FormulationOptions):
     """The NLP of the spec's ``solver.formulation`` (``auto``: by the size of host + TMDs)."""
     kind = spec.solver.formulation
@@ -73,4 +80,5 @@ def formulation(ev: Evaluator, spec: DesignSpec, n_slots: int, fo: FormulationOp
         kind = "factor" if ev.host.n_dof + ev.space.n_tmd <= spec.solver.factor_max_dof else "band"
     if kind == "factor":
         return EpigraphProblem(ev, n_slots, fo)
-    return BandProblem(ev, fo, spec.solver.band_size)
+    size = ev.host.n_dof + ev.space.n_tmd
+    return BandProblem(ev, fo, spec.solver.band_size, tracking=size >= TRACKING_MIN_DOF)
