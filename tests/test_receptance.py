@@ -192,6 +192,7 @@ def test_a_host_mode_with_a_node_at_the_tmd_joins_the_band_unchanged():
     s = setup(host, spec)
     hp = host_poles(s.ev, s.scenarios)
     assert np.all(hp.decoupled.sum(axis=1) == 2)  # the antisymmetric pair, in every scenario
+    # closed form: K's antisymmetric eigenvalue is 2 w0^2 r; 0.2 % damping shifts it by 2e-6
     antisymmetric = hp.poles[hp.decoupled & (hp.poles.imag > 0)]
     np.testing.assert_allclose(np.abs(antisymmetric.imag), w0 * np.sqrt(2 * s.scenarios.uncertain[:, 0]), rtol=1e-4)
     tracker = BandTracker(s.ev, s.scenarios, 2, 2e-3)

@@ -36,6 +36,7 @@ _BLAS: ThreadpoolController | None = None
 
 
 _THREADS: int | None = None  # set_threads: this process's share of the cores (forked workers)
+_BLAS_LIMIT = None  # the BLAS limit set by set_threads, kept alive for the process's life
 
 
 def _forget_pool() -> None:
@@ -57,9 +58,6 @@ def set_threads(count: int) -> None:
     global _THREADS, _POOL, _BLAS_LIMIT
     _THREADS, _POOL = max(1, int(count)), None
     _BLAS_LIMIT = _blas().limit(limits=_THREADS, user_api="blas")
-
-
-_BLAS_LIMIT = None  # the limit set by set_threads, kept alive for the process's life
 
 
 def _pool() -> ThreadPoolExecutor:

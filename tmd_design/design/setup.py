@@ -76,9 +76,9 @@ TRACKING_MIN_DOF = 8
 def formulation(ev: Evaluator, spec: DesignSpec, n_slots: int, fo: FormulationOptions):
     """The NLP of the spec's ``solver.formulation`` (``auto``: by the size of host + TMDs)."""
     kind = spec.solver.formulation
+    size = ev.host.n_dof + ev.space.n_tmd
     if kind == "auto":
-        kind = "factor" if ev.host.n_dof + ev.space.n_tmd <= spec.solver.factor_max_dof else "band"
+        kind = "factor" if size <= spec.solver.factor_max_dof else "band"
     if kind == "factor":
         return EpigraphProblem(ev, n_slots, fo)
-    size = ev.host.n_dof + ev.space.n_tmd
     return BandProblem(ev, fo, spec.solver.band_size, tracking=size >= TRACKING_MIN_DOF)
