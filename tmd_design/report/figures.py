@@ -6,13 +6,14 @@ importing the report never changes a notebook's backend.
 
 from __future__ import annotations
 
-import multiprocessing as mp
 import os
-import pickle
+from functools import partial
 from pathlib import Path
 
 import matplotlib as mpl
 from matplotlib.figure import Figure
+
+from ..forking import fork_map
 
 STYLE = {
     "figure.dpi": 110,
@@ -33,11 +34,15 @@ def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (6.4, 3.6
         return fig, fig.subplots(nrows, ncols, **kw)
 
 
+# zlib level 1: a tenth of the PNG encoding time for files about 10 % larger
+PNG_OPTIONS = {"compress_level": 1}
+
+
 def save(fig: Figure, path: Path | str, dpi: int | None = None) -> Path:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     with mpl.rc_context(STYLE):
-        fig.savefig(path, dpi=dpi or STYLE["savefig.dpi"])
+        fig.savefig(path, dpi=dpi or STYLE["savefig.dpi"], pil_kwargs=PNG_OPTIONS)
     return path
 
 
@@ -64,19 +69,13 @@ def pretty(name: str) -> str:
     return name + " [-]"
 
 
-def _save_pickled(job: tuple[bytes, str, int | None]) -> str:
-    blob, path, dpi = job
-    save(pickle.loads(blob), path, dpi)
-    return path
-
-
 class Figures:
     """The figures of one report: renderers draw, this names, saves and links them.
 
     ``folder`` None draws nothing to disk (the Markdown still links the names). With ``deferred``
-    the figures are saved by :meth:`flush`, in ``workers`` forked processes where the platform
-    forks: rasterising is most of a report's writing time (about 0.5 s a figure) and each figure is
-    independent; otherwise each is saved when added.
+    the figures are saved by :meth:`flush`, in forked workers where the platform forks (they
+    inherit the figures, so nothing is pickled): rasterising is most of a report's writing time
+    (about 0.5 s a figure) and each figure is independent; otherwise each is saved when added.
     """
 
     def __init__(self, folder: Path | None, rel: str = "figures", workers: int | None = None,
@@ -106,11 +105,10 @@ class Figures:
         if not jobs:
             return []
         self.folder.mkdir(parents=True, exist_ok=True)
-        if self.workers > 1 and len(jobs) > 2 and "fork" in mp.get_all_start_methods():
-            blobs = [(pickle.dumps(f), str(path), dpi) for f, path, dpi in jobs]
-            with mp.get_context("fork").Pool(self.workers) as pool:
-                pool.map(_save_pickled, blobs, chunksize=1)
+        calls = [partial(save, f, path, dpi) for f, path, dpi in jobs]
+        if self.workers > 1 and len(jobs) > 2:
+            fork_map(calls)  # in line where the platform cannot fork
         else:
-            for f, path, dpi in jobs:
-                save(f, path, dpi)
+            for call in calls:
+                call()
         return [path for _, path, _ in jobs]
