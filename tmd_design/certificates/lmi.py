@@ -19,7 +19,6 @@ import warnings
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-import cvxpy as cp
 import numpy as np
 
 from ..core import Drift
@@ -66,6 +65,8 @@ def solve_vertex_lmi(
     family: DriftFamily, interval: tuple[float, float], beta: float, settings: LMISettings = LMISettings()
 ) -> LMISolve:
     """One feasibility solve at nondimensional decay rate ``beta`` on ``interval``."""
+    import cvxpy as cp  # here, not at import: its 0.3 s import is paid only by runs that certify
+
     A0, A1 = family.affine_state_matrix(interval)
     vertices = [A0 + r * A1 for r in interval]
     n = A0.shape[0]

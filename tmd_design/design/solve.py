@@ -13,7 +13,7 @@ from functools import partial
 
 import numpy as np
 
-from ..forking import Background
+from ..forking import Background, fork_map
 from ..models import SymbolicModel
 from ..progress import RunOptions, status
 from ..spec.design import DesignSpec
@@ -324,9 +324,11 @@ def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = 
             if with_baselines:
                 r = _against_baselines(s, r, run_baselines(s, obj, r.total_mass_ratio, options, cache), options,
                                        cache, results.get("min_max_growth"))
-            r = replace(r, setup_time_s=t_setup)
-            results[obj] = replace(r, curves=design_curves(s, r)) if with_curves else r
+            results[obj] = replace(r, setup_time_s=t_setup)
     finally:
         if "differential_evolution" in cache:
             cache["differential_evolution"].close()
+    if with_curves:  # LAPACK only, independent per objective: one forked worker each
+        curves = fork_map([partial(design_curves, s, results[o]) for o in order])
+        results = {o: replace(results[o], curves=c) for o, c in zip(order, curves)}
     return tuple(results[o] for o in objectives)

@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import json
 import shutil
+from functools import partial
 from pathlib import Path
 
 import numpy as np
 
 from ..export import write_exports
+from ..forking import Background
 from ..tabular import write_csv, write_npz
 from .figures import Figures
 from .html import to_html
@@ -43,13 +45,18 @@ def write_report_data(result, out_root: Path) -> tuple[Path, dict]:
         data = summary(result)
         figures = Figures(fig_dir, FIG_DIR, deferred=True)
         text = document(result, data, figures)
-        figures.flush()
+        tables = Background(partial(write_data, result, tmp / "data"))  # CSV writing beside the rasterising
+        try:
+            figures.flush()
+        except BaseException:
+            tables.close()
+            raise
+        tables.result()
         (tmp / "report.md").write_text(text, encoding="utf-8")
         (tmp / "report.html").write_text(to_html(text, tmp, f"tmd_design: {result.name}"), encoding="utf-8")
         (tmp / "summary.json").write_text(json.dumps(data, indent=2, allow_nan=False), encoding="utf-8")
         if "cea" in data:
             write_csv(tmp / "cea_modes.csv", data["cea"]["modes"])
-        write_data(result, tmp / "data")
         if result.designs:
             write_exports(result, tmp)
         save_result(result, tmp)
