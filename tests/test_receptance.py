@@ -82,6 +82,27 @@ def test_the_tracked_band_is_lapacks_band_along_a_design_path(n_tmd):
     assert 0 <= after_seed <= 0.01 * 6 * len(s.scenarios)
 
 
+def test_spectra_the_caller_computed_seed_the_tracker_without_a_second_lapack_pass():
+    # The active-set loop has every scenario's LAPACK eigenvalues at the start design already; the
+    # tracker seeded with them (at that design up to a unit-box round trip) gives the same band
+    # (reference: LAPACK's band, 1e-11 x omega_ref) and solves no eigenproblem of its own.
+    _, _, s = chain_setup(1)
+    size, w = s.problem.band_size, s.space.omega_ref_rad_per_s
+    x = s.space.center()
+    spectra = (x, s.ev.spectra(x, s.scenarios))
+    np.testing.assert_array_equal(spectra[1].real.max(axis=1), s.ev.growth(x, s.scenarios)[0])
+    tracker = BandTracker(s.ev, s.scenarios, size, 2e-3, spectra=spectra)
+    x_round_trip = s.problem.from_unit(s.problem.to_unit(x))
+    got, ref = tracker.band(x_round_trip), band(s.ev, x_round_trip, s.scenarios, size)
+    np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-11 * w)
+    assert tracker.lapack_scenarios == 0
+    # spectra of another design are not used
+    far = BandTracker(s.ev, s.scenarios, size, 2e-3, spectra=(s.space.lower, spectra[1]))
+    np.testing.assert_allclose(far.band(x).eigenvalues, band(s.ev, x, s.scenarios, size).eigenvalues,
+                               rtol=0, atol=1e-11 * w)
+    assert far.lapack_scenarios == len(s.scenarios)
+
+
 def test_the_receptance_residues_rebuild_the_hosts_dynamic_compliance():
     # G(l) = sum_k R_k / (l - lam_k) against a direct solve of (M l^2 + D l + K) at the TMD DOFs,
     # at a point off the poles (1e-10 relative).

@@ -41,3 +41,17 @@ def test_neutral_tolerance_covers_the_defective_eigenvalue_error():
     J = np.array([[0.0, 1.0], [-omega**2, 0.0]])
     A = np.block([[J, np.eye(2)], [np.zeros((2, 2)), J]])
     assert abs(spectral_abscissa(A)) <= neutral_tolerance(A)
+
+
+def test_thread_map_is_the_loop_in_order_and_its_batches_run_in_line():
+    # Reference: the plain loop on the same matrices (LAPACK per matrix is deterministic, so the
+    # threaded answers are bit-identical); a batch inside a mapped call must not wait on the pool.
+    from tmd_design.stability import thread_map
+
+    rng = np.random.default_rng(0)
+    stacks = [rng.standard_normal((40, 30, 30)) for _ in range(5)]
+    loop = [spectral_abscissa(A) for A in stacks]
+    threaded = thread_map(spectral_abscissa, stacks)
+    assert len(threaded) == 5
+    for a, b in zip(threaded, loop):
+        np.testing.assert_array_equal(a, b)

@@ -54,14 +54,18 @@ def _value(outcome: tuple[str, Any]) -> Any:
     return value
 
 
-def fork_map(calls: Sequence[Callable[[], Any]]) -> list:
-    """``[c() for c in calls]``, in forked workers (one per core) where possible."""
+def fork_map(calls: Sequence[Callable[[], Any]], workers: int | None = None) -> list:
+    """``[c() for c in calls]``, in forked workers (default one per core) where possible.
+
+    ``workers`` above the core count shares the cores between the calls: three calls of equal
+    length on two cores then end together after 1.5 of them instead of 2.
+    """
     if len(calls) < 2 or not can_fork():
         return [c() for c in calls]
     keys = [next(_KEYS) for _ in calls]
     _CALLS.update(zip(keys, calls))
     try:
-        workers = min(cores(), len(calls))
+        workers = min(workers or cores(), len(calls))
         with mp.get_context("fork").Pool(workers, _share_cores, (max(1, cores() // workers),)) as pool:
             outcomes = pool.map(_run, keys, chunksize=1)
     finally:

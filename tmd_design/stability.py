@@ -15,6 +15,7 @@ indistinguishable from zero.
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -74,12 +75,37 @@ def _blas() -> ThreadpoolController:
     return _BLAS
 
 
+_IN_POOL = threading.local()  # set in thread_map's threads: their LAPACK batches run in line
+
+
+def thread_map(fn, items) -> list:
+    """``[fn(i) for i in items]`` on this process's LAPACK threads, one BLAS thread each.
+
+    For independent searches that spend their time in LAPACK on one matrix at a time (which
+    releases the GIL): the answers are those of the loop, in order.
+    """
+    items = list(items)
+    if len(items) < 2 or _pool()._max_workers == 1 or getattr(_IN_POOL, "on", False):
+        return [fn(i) for i in items]
+
+    def call(item):
+        _IN_POOL.on = True
+        try:
+            return fn(item)
+        finally:
+            _IN_POOL.on = False
+
+    with _blas().limit(limits=1, user_api="blas"):
+        return list(_pool().map(call, items))
+
+
 def batched(fn, A: np.ndarray):
     """``fn`` (a LAPACK routine over the last two axes) on a stack, in parallel chunks."""
     A = np.asarray(A)
     n = A.reshape(-1, *A.shape[-2:]).shape[0] if A.ndim >= 2 else 1
     workers = _pool()._max_workers
-    if A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK or workers == 1:
+    if (A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK or workers == 1
+            or getattr(_IN_POOL, "on", False)):
         return fn(A)
     flat = A.reshape(-1, *A.shape[-2:])
     with _blas().limit(limits=1, user_api="blas"):

@@ -63,13 +63,13 @@ ACTIVE_WINDOW = 1.0  # first set: the scenarios within this many sigma_scale of 
 class _BandModel:
     """Constraint values and Jacobian in (u, z) for one scenario set, cached by u."""
 
-    def __init__(self, problem: BandProblem, scen: ScenarioSet) -> None:
+    def __init__(self, problem: BandProblem, scen: ScenarioSet, spectra=None) -> None:
         self.p, self.scen = problem, scen
         self._key: bytes | None = None
         self._band = None
         self.evaluations = 0
-        self.tracker = (BandTracker(problem.ev, scen, problem.band_size, problem.cluster_gap, problem.poles.poles(scen))
-                        if problem.tracking else None)
+        self.tracker = (BandTracker(problem.ev, scen, problem.band_size, problem.cluster_gap, problem.poles.poles(scen),
+                                    spectra) if problem.tracking else None)
 
     def _at(self, u: np.ndarray):
         key = np.asarray(u, dtype=float).tobytes()
@@ -211,7 +211,9 @@ class BandProblem:
 
     def _solve_active(self, scen, objective, x0, margin_per_s, warm) -> tuple[NLPSolution, np.ndarray]:
         """:meth:`solve_active`, and the LAPACK spectral abscissa of every scenario at its answer."""
-        g = self.ev.growth(self.space.clip(x0), scen)[0]
+        x0 = self.space.clip(x0)
+        lam = self.ev.spectra(x0, scen)  # the active set's pick, and the tracker's first seeds
+        g = lam.real.max(axis=1)
         step = 2 * (self.free.size + 1)
         order = np.argsort(-g, kind="stable")
         near = order[g[order] >= g[order[0]] - ACTIVE_WINDOW * self.options.sigma_scale_per_s]
@@ -220,9 +222,10 @@ class BandProblem:
         for round_ in range(ACTIVE_ROUNDS + 1):
             if round_ == ACTIVE_ROUNDS:
                 active = np.arange(len(scen))
-            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm)
+            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm, (x0, lam[active]))
             iterations, elapsed = iterations + sol.iterations, elapsed + sol.time_s
-            g = self.ev.growth(sol.x, scen)[0]
+            lam = self.ev.spectra(sol.x, scen)
+            g = lam.real.max(axis=1)
             above = np.flatnonzero(g > sol.growth_bound_per_s + ACTIVE_TOLERANCE_PER_S)
             if not self.tracking:  # LAPACK bands: an active scenario is never missed
                 above = np.setdiff1d(above, active)
@@ -258,13 +261,14 @@ class BandProblem:
                        n_scenarios=len(scen))
 
     def solve_band(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
-                   warm: NLPSolution | None = None) -> NLPSolution:
-        """One IPOPT solve of the band NLP on ``scen`` from design ``x0`` (``warm``: its epigraph value)."""
+                   warm: NLPSolution | None = None, spectra=None) -> NLPSolution:
+        """One IPOPT solve of the band NLP on ``scen`` from design ``x0`` (``warm``: its epigraph
+        value; ``spectra``: (x0, LAPACK eigenvalues on ``scen``), when already computed)."""
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
         sig = self.options.sigma_scale_per_s
         x0 = self.space.clip(x0)
-        model = _BandModel(self, scen)
+        model = _BandModel(self, scen, spectra)
         u0 = self.to_unit(x0)
         z0 = float(model._at(u0).spectral_abscissa.max()) / sig + 1e-3
         if warm is not None:

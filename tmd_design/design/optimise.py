@@ -21,7 +21,7 @@ from functools import partial
 
 import numpy as np
 
-from ..forking import can_fork, fork_map
+from ..forking import can_fork, cores, fork_map
 from ..progress import RunOptions, progress, status
 from ..spec.design import DesignSpec
 from .formulation import NLPSolution
@@ -44,14 +44,17 @@ PARALLEL_MIN_DOF = 6
 
 
 def solve_starts(s: Setup, objective: str, x_starts: np.ndarray, margin: float) -> list[NLPSolution] | None:
-    """Every start's IPOPT solve in forked workers, one per core (None: solve them in line).
+    """Every start's IPOPT solve in forked workers (None: solve them in line).
 
-    The solves are independent and deterministic, so the answers are those of a serial run; the
-    selection and every LAPACK check stay in this process, in start order.
+    One worker per start, up to twice the cores: the starts take similar times, so sharing the
+    cores ends them all sooner than running them in rounds. The solves are independent and
+    deterministic, so the answers are those of a serial run; the selection and every LAPACK check
+    stay in this process, in start order.
     """
     if len(x_starts) < 2 or s.host.n_dof < PARALLEL_MIN_DOF or not can_fork():
         return None
-    return fork_map([partial(s.problem.solve, s.scenarios, objective, x0, margin_per_s=margin) for x0 in x_starts])
+    calls = [partial(s.problem.solve, s.scenarios, objective, x0, margin_per_s=margin) for x0 in x_starts]
+    return fork_map(calls, workers=min(len(calls), 2 * cores()))
 
 
 def exchange_points(v: Verification, n_tmd: int) -> np.ndarray:

@@ -60,6 +60,7 @@ DECOUPLED_TOLERANCE = 1e-10  # relative residue of a host mode the TMDs cannot s
 # host close to its own coalescence has nearly dependent eigenvectors, and the sum loses digits).
 POLE_SUM_TOLERANCE = 1e-10
 EIGENVALUE_CONDITION_LIMIT = 1e10
+SEED_RTOL = 1e-12  # a caller's spectra seed a design this close to theirs (a unit-box round trip)
 
 
 @dataclass(frozen=True)
@@ -194,9 +195,13 @@ class BandTracker:
     """
 
     def __init__(self, ev: Evaluator, scen: ScenarioSet, size: int, cluster_gap: float,
-                 poles: HostPoles | None = None) -> None:
+                 poles: HostPoles | None = None, spectra: tuple[np.ndarray, np.ndarray] | None = None) -> None:
+        """``spectra`` (x, eigenvalues (S, 2 n)): LAPACK eigenvalues of design x in every scenario,
+        already computed by the caller; they seed the first solve at (or within rounding of) x
+        instead of a second LAPACK pass (Newton polishes every seed at the design it serves)."""
         self.ev, self.scen, self.size, self.cluster_gap = ev, scen, size, cluster_gap
         self.hp = poles if poles is not None else host_poles(ev, scen)
+        self._spectra = spectra
         self.roots: np.ndarray | None = None
         self.lapack_scenarios = 0  # scenario evaluations that fell back to LAPACK (a diagnostic)
         # the decoupled upper half-plane host poles of each scenario, padded with -inf
@@ -213,15 +218,19 @@ class BandTracker:
     def _seed(self, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """The ``width`` largest upper half-plane LAPACK eigenvalues of scenarios ``rows`` that are
         roots of det X (the decoupled host poles left out)."""
-        M, D, K = (Z[0] for Z in self.ev.matrices(x, self.scen.subset(rows)))
-        lam = eigenvalues(state_matrices(M, D, K))
-        lam = np.take_along_axis(lam, _upper_order(lam, M.shape[-1]), axis=1)
+        given = self._spectra
+        if given is not None and np.allclose(given[0], x, rtol=SEED_RTOL, atol=0.0):
+            lam = given[1][rows]
+        else:
+            M, D, K = (Z[0] for Z in self.ev.matrices(x, self.scen.subset(rows)))
+            lam = eigenvalues(state_matrices(M, D, K))
+            self.lapack_scenarios += rows.size
+        lam = np.take_along_axis(lam, _upper_order(lam, lam.shape[-1] // 2), axis=1)
         if self.fixed.shape[1]:
             w = self.ev.space.omega_ref_rad_per_s
             near = np.abs(lam[:, :, None] - self.fixed[rows][:, None, :]).min(axis=2) <= MEET_TOLERANCE * w
             # a decoupled pole is matched once; the rest keep their order
             lam = np.take_along_axis(lam, np.argsort(near, axis=1, kind="stable"), axis=1)
-        self.lapack_scenarios += rows.size
         return lam[:, : self.width]
 
     def _correct(self, hp: HostPoles, lam: np.ndarray, m, k, c) -> tuple[np.ndarray, np.ndarray]:

@@ -17,10 +17,13 @@ from collections.abc import Sequence
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from ..stability import thread_map
 from .scenarios import ScenarioSet, UncertainAxis, point_scenarios
 
 TOP = 4  # local maxima refined
-XATOL = 1e-9  # of the axis range
+# of the axis range: near a smooth maximum the growth rate's error is quadratic in the position's,
+# so 1e-6 of the range already puts it at about 1e-12 of the curvature; finer only costs solves
+XATOL = 1e-6
 
 
 def _local_maxima(g: np.ndarray) -> np.ndarray:
@@ -48,8 +51,8 @@ def refine_worst(ev, x: np.ndarray, dense: ScenarioSet, g_dense: np.ndarray, cou
     cand = cand[np.argsort(g.ravel()[cand])[::-1][:top]]
     names = dense.axis_names
     spacing = [(a.high - a.low) / max(c - 1, 1) for a, c in zip(axes, counts)]
-    values, factors, growth = [], [], []
-    for i in cand:
+
+    def search(i: int) -> tuple[np.ndarray, np.ndarray, float]:
         u, f = dense.uncertain[i].copy(), dense.tolerance_factors[i]
 
         def grow(v: np.ndarray) -> float:
@@ -71,9 +74,10 @@ def refine_worst(ev, x: np.ndarray, dense: ScenarioSet, g_dense: np.ndarray, cou
                                       options={"xatol": XATOL * (a.high - a.low)})
                 if -res.fun > best:
                     best, u[k] = -float(res.fun), float(res.x)
-        values.append(u)
-        factors.append(f)
-        growth.append(best)
+        return u, f, best
+
+    found = thread_map(search, cand)  # independent searches, one LAPACK matrix at a time each
+    values, factors, growth = [r[0] for r in found], [r[1] for r in found], [r[2] for r in found]
     if not values:
         return None, np.zeros(0)
     return point_scenarios(ev.host, names, np.array(values), np.array(factors)), np.array(growth)

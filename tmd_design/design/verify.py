@@ -85,6 +85,12 @@ class Evaluator:
         """LAPACK eigenvalues, shape (n_design, n_scenario, 2 n) [1/s]."""
         return eigenvalues(state_matrices(*self.matrices(X, scen)))
 
+    def spectra(self, x: np.ndarray, scen: ScenarioSet) -> np.ndarray:
+        """LAPACK eigenvalues of one design in every scenario, shape (n_scenario, 2 n) [1/s]."""
+        chunk = chunk_matrices(self.host.n_dof + self.space.n_tmd)
+        return np.concatenate([self.eigenvalues(x, scen.subset(np.arange(b, min(b + chunk, len(scen)))))[0]
+                               for b in range(0, len(scen), chunk)])
+
     def growth(self, X: np.ndarray, scen: ScenarioSet) -> np.ndarray:
         """Spectral abscissa [1/s] of every design (rows) in every scenario (columns)."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
