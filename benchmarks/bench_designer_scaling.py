@@ -77,7 +77,8 @@ def one(contender: str, n: int, n_tmd: int, formulation: str = "auto") -> dict[s
         r = design_tmd(host, spec, RunOptions(quiet=True))
         t = time.perf_counter() - t0
         o = r.optimality
-        return {"time_s": t, "worst_case_growth_rate": r.worst_case_growth_rate, "verified": r.verified,
+        return {"time_s": t, "verification_time_s": r.verification_time_s, "sensitivity_time_s": r.sensitivity_time_s,
+                "worst_case_growth_rate": r.worst_case_growth_rate, "verified": r.verified,
                 "x": [float(a) for a in r.x], "solver_status": r.solver_status, "iterations": r.iterations,
                 "n_scenarios": r.n_scenarios, "n_dense": r.n_dense, "exchange_rounds": r.exchange_rounds,
                 "formulation": type(setup(host, spec).problem).__name__,
@@ -99,15 +100,20 @@ def one(contender: str, n: int, n_tmd: int, formulation: str = "auto") -> dict[s
             return {"status": "unavailable", "message": why}
         x, extra = pygranso_solve_n(s, s.space.center(), maxit=200)
     elif contender == "differential_evolution":
-        b = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, "min_max_growth", 0.0, 0, 15, 300, 1e-8, 1e-3)
+        # a strong user's DE: vectorised, every trial evaluated in full (not the product's early rejection)
+        b = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, "min_max_growth", 0.0, 0, 15, 300, 1e-8, 1e-3,
+                  early_rejection=False)
         t = b.time_s
-        return {"time_s": t, "worst_case_growth_rate": b.worst_case_growth_rate, "x": [float(a) for a in b.x],
+        return {"time_s": t, "verification_time_s": 0.0, "worst_case_growth_rate": b.worst_case_growth_rate,
+                "x": [float(a) for a in b.x],
                 "nfev": b.settings["nfev"], "nit": b.settings["nit"], "note": "time includes its dense verification"}
     else:
         raise ValueError(contender)
     t = time.perf_counter() - t0
+    t1 = time.perf_counter()
     v = s.verify(np.asarray(x, float), s.scenarios)
-    return {"time_s": t, "worst_case_growth_rate": v.worst_case_growth_rate, "x": [float(a) for a in x], **extra}
+    return {"time_s": t, "verification_time_s": time.perf_counter() - t1,
+            "worst_case_growth_rate": v.worst_case_growth_rate, "x": [float(a) for a in x], **extra}
 
 
 def pygranso_solve_n(s, x0: np.ndarray, maxit: int) -> tuple[np.ndarray, dict]:
@@ -178,18 +184,28 @@ def _summary(runs: list[dict]) -> dict[str, Any]:
     if not ok:
         return {"status": runs[0]["status"], "message": runs[0].get("message", ""), "runs": runs}
     times = [r["time_s"] for r in ok]
+    # to a verified answer: the contender's optimisation plus the same dense verification as the
+    # designer's (whose own time includes it; differential_evolution's time includes it too)
+    verified = [r["time_s"] + (r.get("verification_time_s", 0.0) if r is not None and "optimality" not in r else 0.0)
+                for r in ok]
     last = ok[-1]
     return {"status": "ok", "median_time_s": statistics.median(times), "times_s": times,
+            "median_time_to_verified_s": statistics.median(verified),
             "worst_case_growth_rate": last["worst_case_growth_rate"], "runs": runs}
 
 
-def scaling(cases, repeats_small: int, repeats_large: int, timeout_s: float) -> list[dict]:
+def scaling(cases, repeats_small: int, repeats_large: int, timeout_s: float,
+            contenders: dict[str, int] | None = None, contenders_3: set[str] | None = None) -> list[dict]:
+    """``contenders``: name -> largest host size it runs at (default: every contender, every size);
+    ``contenders_3``: those that run with several TMDs (default: the same)."""
     rows = []
+    limits = contenders or {c: 10**9 for c in CONTENDERS}
+    several = set(limits) if contenders_3 is None else set(contenders_3)
     for n_tmd, sizes in cases:
         for n in sizes:
             reps = repeats_small if n <= 16 else repeats_large
             runs: dict[str, list[dict]] = {c: [] for c in CONTENDERS}
-            skip: set[str] = set()
+            skip: set[str] = {c for c in CONTENDERS if n > limits.get(c, -1) or (n_tmd > 1 and c not in several)}
             for rep in range(reps):
                 for c in CONTENDERS:
                     if c in skip:
@@ -201,8 +217,9 @@ def scaling(cases, repeats_small: int, repeats_large: int, timeout_s: float) -> 
                     print(f"n={n:3d} tmds={n_tmd} rep {rep + 1}/{reps} {c:24s} {r['status']:8s} "
                           f"{r.get('time_s', float('nan')):8.2f} s  worst {r.get('worst_case_growth_rate', float('nan')):+.5f}",
                           flush=True)
-            rows.append({"size": n, "n_tmd": n_tmd, "repeats": reps,
-                         "contenders": {c: _summary(v) for c, v in runs.items() if v}})
+            out = {c: _summary(v) for c, v in runs.items() if v}
+            out.update({c: {"status": "not run"} for c in CONTENDERS if c not in out})
+            rows.append({"size": n, "n_tmd": n_tmd, "repeats": reps, "contenders": out})
     return rows
 
 
@@ -228,6 +245,10 @@ def main() -> None:
     ap.add_argument("--repeats-large", type=int, default=1, help="repeats above 16 DOFs")
     ap.add_argument("--timeout", type=float, default=900.0, help="per run [s]")
     ap.add_argument("--crossover", type=int, nargs="*", default=[2, 3, 4, 5, 6])
+    ap.add_argument("--contenders", nargs="*", default=None, metavar="NAME[:MAX_DOF]",
+                    help="contenders to run (default all), each up to an optional largest host size")
+    ap.add_argument("--contenders-3", nargs="*", default=None, metavar="NAME",
+                    help="contenders to run with 3 TMDs (default: those of --contenders)")
     ap.add_argument("--out", default=str(HERE / "results_designer_scaling.json"))
     ap.add_argument("--one", nargs="+", help=argparse.SUPPRESS)
     a = ap.parse_args()
@@ -238,12 +259,21 @@ def main() -> None:
         return
     if a.quick:
         a.sizes, a.sizes_3, a.repeats, a.crossover = [2, 4, 8], [], 1, [2, 4]
+    limits = None
+    if a.contenders is not None:
+        limits = {}
+        for item in a.contenders:
+            name, _, cap = item.partition(":")
+            if name not in CONTENDERS:
+                ap.error(f"unknown contender {name!r}; one of {', '.join(CONTENDERS)}")
+            limits[name] = int(cap) if cap else 10**9
     t0 = time.perf_counter()
     data = {"machine": machine(), "versions": versions(),
             "setup": {"drift": "stiffness_scale in [0.9, 1.1], 21 Chebyshev samples", "tolerance_corners": True,
                       "objective": "min_max_growth", "timeout_s": a.timeout, "repeats": a.repeats,
-                      "repeats_large": a.repeats_large},
-            "scaling": scaling([(1, a.sizes), (3, a.sizes_3)], a.repeats, a.repeats_large, a.timeout),
+                      "repeats_large": a.repeats_large, "contenders": a.contenders, "contenders_3": a.contenders_3},
+            "scaling": scaling([(1, a.sizes), (3, a.sizes_3)], a.repeats, a.repeats_large, a.timeout, limits,
+                               None if a.contenders_3 is None else set(a.contenders_3)),
             "crossover": crossover(a.crossover, a.repeats, a.timeout)}
     data["wall_s"] = time.perf_counter() - t0
     write_json(__import__("pathlib").Path(a.out), data)

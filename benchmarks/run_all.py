@@ -315,17 +315,27 @@ def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
         body.append(cells)
         if des.get("status") == "ok" and c.get("slsqp_centre", {}).get("status") == "ok":
             de = c.get("differential_evolution", {})
-            vs_de = (f"{des['median_time_s'] / de['median_time_s']:.3f}" if de.get("status") == "ok"
-                     else f"< {des['median_time_s'] / d['setup']['timeout_s']:.3f} (DE {de.get('status', 'not run')})")
+            sq = c["slsqp_centre"]
+            if de.get("status") == "ok":
+                vs_de = f"{des['median_time_s'] / de['median_time_s']:.3f}"
+            elif de.get("status") == "not run":
+                vs_de = "not measured (DE not run at this size in this run)"
+            else:
+                vs_de = f"< {des['median_time_s'] / d['setup']['timeout_s']:.3f} (DE {de.get('status')})"
+            to_verified = (f"; to a verified answer (SLSQP plus the same dense verification) "
+                           f"{des['median_time_s'] / sq['median_time_to_verified_s']:.2f}"
+                           if "median_time_to_verified_s" in sq else "")
             heads.append(f"designer vs SLSQP (centre), {row['size']} DOFs, {row['n_tmd']} TMD(s): time ratio "
-                         f"{des['median_time_s'] / c['slsqp_centre']['median_time_s']:.2f}, worst case "
-                         f"{des['worst_case_growth_rate'] - c['slsqp_centre']['worst_case_growth_rate']:+.4f} 1/s; "
+                         f"{des['median_time_s'] / sq['median_time_s']:.2f}{to_verified}, worst case "
+                         f"{des['worst_case_growth_rate'] - sq['worst_case_growth_rate']:+.4f} 1/s; "
                          f"time ratio to differential_evolution {vs_de}")
     txt = ("Chain hosts, stiffness_scale drift [0.9, 1.1] x 21 Chebyshev samples, tolerance corners, one subprocess "
            "per run (time limit " + f"{d['setup']['timeout_s']:.0f} s), interleaved repeats, medians. Each cell: median "
            "time, the worst case on the designer's dense LAPACK grid (and its excess over the best contender). The "
            "designer's time includes its box screening, multi-start, exchange loop, dense verification and sensitivity "
-           "report; the contenders' only their optimisation.\n\n"
+           "report; the contenders' only their optimisation (the heads below also compare the time to a verified "
+           "answer: SLSQP plus the same dense verification). \"not run\": that contender was left out of this run "
+           "(`--contenders`).\n\n"
            + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
     cx = d.get("crossover") or []
     if cx:
