@@ -21,9 +21,9 @@ from ..stability import thread_map
 from .scenarios import ScenarioSet, UncertainAxis, point_scenarios
 
 TOP = 4  # local maxima refined
-# of the axis range: near a smooth maximum the growth rate's error is quadratic in the position's,
-# so 1e-6 of the range already puts it at about 1e-12 of the curvature; finer only costs solves
-XATOL = 1e-6
+# of the axis range: the worst point's position is reported too, and near a smooth maximum it is
+# the ill-determined part (1e-6 would move the reported positions by 1e-8, the growth rates not at all)
+XATOL = 1e-9
 
 
 def _local_maxima(g: np.ndarray) -> np.ndarray:
