@@ -50,7 +50,7 @@ def run(quick: bool = False, fast_s: float = 20.0) -> dict:
                      "stderr_tail": runs[-1]["stderr_tail"] if any(r["returncode"] for r in runs) else ""})
         print(f"{problem.name:28s} {st['median_s']:8.2f} s (n={st['repeats']})  peak RSS "
               f"{rows[-1]['peak_rss_mib']:7.1f} MiB  exit {rows[-1]['returncodes']}", flush=True)
-    return {"benchmark": "end_to_end", "rows": rows,
+    return {"benchmark": "end_to_end", "rows": rows, "fast_s": fast_s,
             "note": "exit 1 means the run reported a failed check (e.g. a design target not met), not a crash"}
 
 

@@ -268,8 +268,8 @@ def sec_end_to_end(d: dict) -> tuple[str, list[str]]:
     big = max(d["rows"], key=lambda r: r["peak_rss_mib"])
     head = [f"end to end: slowest shipped problem {slow['problem']} {slow['wall_s']:.1f} s; largest peak RSS "
             f"{big['peak_rss_mib']:.0f} MiB ({big['problem']})"]
-    return ("`python -m tmd_design FILE --out TMP --quiet`, wall time [s] median [min, max] (problems under 20 s "
-            "repeated 3 times), peak RSS of the run. " + d.get("note", "") + "\n\n"
+    return ("`python -m tmd_design FILE --out TMP --quiet`, wall time [s] median [min, max] (problems under "
+            f"{d.get('fast_s', 20):g} s repeated 3 times), peak RSS of the run. " + d.get("note", "") + "\n\n"
             + table(["problem", "wall [s]", "peak RSS [MiB]", "exit"], body)), head
 
 
