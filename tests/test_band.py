@@ -112,3 +112,25 @@ def test_auto_formulation_follows_the_host_size():
                   DesignSpec(reference_frequency_hz=160.0, tmds=[{"dof": "q1"}],
                              uncertain=[{"range": (0.9, 1.1), "samples": 3}]))
     assert isinstance(small.problem, EpigraphProblem) and isinstance(large.problem, BandProblem)
+
+
+def test_a_stalled_band_solve_gets_a_polish_with_the_bands_iteration_cap(moan, monkeypatch):
+    # A band solve that ends at its iteration cap is polished by the lifted band; after a stall
+    # the polish gets the same cap (long polishes after a stall were measured to end no better);
+    # a converged solve ending at a coalescence keeps IPOPT's full budget (the coalescence test).
+    from tmd_design.design import band as band_module
+    from tmd_design.design.formulation import FormulationOptions
+
+    seen = []
+
+    class Spy(band_module.LiftedBandProblem):
+        def __init__(self, ev, options, band_size):
+            seen.append(options.max_iter)
+            super().__init__(ev, options, band_size)
+
+    problem = band_module.BandProblem(moan.ev, FormulationOptions(), 2)
+    monkeypatch.setattr(band_module, "LiftedBandProblem", Spy)
+    monkeypatch.setattr(band_module, "BAND_MAX_ITER", 2)  # every band solve stalls
+    sol = problem.solve(moan.scenarios, "min_max_growth", moan.space.center())
+    assert seen and all(m == 2 for m in seen)
+    assert sol.iterations <= 2 * (band_module.ACTIVE_ROUNDS + 1) + 2  # band rounds plus one capped polish

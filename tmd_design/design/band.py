@@ -188,7 +188,13 @@ class BandProblem:
         active = self._near_active(g)
         if first.success and not self._coalescing(scen.subset(active), first.x):
             return first
-        lifted = LiftedBandProblem(self.ev, self.options, self.band_size)
+        # After a stalled band solve the polish gets the band's iteration cap, not IPOPT's full one:
+        # every long polish measured after a stall ended no better than the stall (500 iterations
+        # and 44 s on the 20-DOF chain with 3 TMDs, 284 and 13 s on the 20k FE disc), while those
+        # that help converge in a few (6 on the shipped FE disc).
+        opts = self.options if first.success else replace(self.options,
+                                                          max_iter=min(self.options.max_iter, BAND_MAX_ITER))
+        lifted = LiftedBandProblem(self.ev, opts, self.band_size)
         polished = lifted.solve(scen.subset(active), objective, first.x, margin_per_s, warm=first)
         return self._better(scen, objective, margin_per_s, first, polished)
 
