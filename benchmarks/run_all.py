@@ -335,8 +335,9 @@ def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
            "designer's time includes its box screening, multi-start, exchange loop, dense verification and sensitivity "
            "report; the contenders' only their optimisation (the heads below also compare the time to a verified "
            "answer: SLSQP plus the same dense verification). \"not run\": that contender was left out of this run "
-           "(`--contenders`).\n\n"
-           + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
+           "(`--contenders`)."
+           + (f" Note: {d['setup']['rerun_3_tmd_rows']}." if d["setup"].get("rerun_3_tmd_rows") else "")
+           + "\n\n" + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
     cx = d.get("crossover") or []
     if cx:
         txt += ("\n\nCrossover of the designer's two NLP formulations (one TMD; `factor_max_dof` is the largest "
