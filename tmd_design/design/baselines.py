@@ -133,7 +133,7 @@ class GridBounds:
         if nominal.size == 0:
             nominal = np.arange(len(scen))
         coarse = nominal[np.unique(np.linspace(0, nominal.size - 1, min(3, nominal.size)).round().astype(int))]
-        self.ev, self.scen = ev, scen
+        self.ev = ev
         self.nominal = scen.subset(nominal)
         self.X, self.lower = grid_evaluate(ev, scen.subset(coarse), resolution)
         self.tight = np.zeros(len(self.X), dtype=bool)

@@ -34,7 +34,8 @@ def figure(nrows: int = 1, ncols: int = 1, size: tuple[float, float] = (6.4, 3.6
         return fig, fig.subplots(nrows, ncols, **kw)
 
 
-# zlib level 1: a tenth of the PNG encoding time for files about 10 % larger
+# zlib level 1 (default 6): the shipped report's 20 figures saved in 9.0 s instead of 10.4 s on one
+# core, 2.1 MB instead of 1.9 MB (measured)
 PNG_OPTIONS = {"compress_level": 1}
 
 
@@ -107,7 +108,7 @@ class Figures:
         self.folder.mkdir(parents=True, exist_ok=True)
         calls = [partial(save, f, path, dpi) for f, path, dpi in jobs]
         if self.workers > 1 and len(jobs) > 2:
-            fork_map(calls)  # in line where the platform cannot fork
+            fork_map(calls, workers=self.workers)  # in line where the platform cannot fork
         else:
             for call in calls:
                 call()
