@@ -134,3 +134,48 @@ def test_a_stalled_band_solve_gets_a_polish_with_the_bands_iteration_cap(moan, m
     sol = problem.solve(moan.scenarios, "min_max_growth", moan.space.center())
     assert seen and all(m == 2 for m in seen)
     assert sol.iterations <= 2 * (band_module.ACTIVE_ROUNDS + 1) + 2  # band rounds plus one capped polish
+
+
+def test_multipliers_carry_to_their_scenarios_when_the_active_set_grows():
+    # Rows of scenarios 2 and 7 (band of 2) keep their multipliers in the grown set [1, 2, 5, 7];
+    # the added scenarios 1 and 5 start at zero; the bound multipliers are kept as they are.
+    from tmd_design.design.band import carry_multipliers
+    from tmd_design.design.formulation import NLPSolution
+
+    lam_g = np.array([1.0, 2.0, 3.0, 4.0])
+    sol = NLPSolution(np.zeros(3), 0.0, 0.0, "Solve_Succeeded", True, 1, 0.0, 0.0, 0.0, 2, np.zeros(4),
+                      multipliers=(np.array([0.5, -0.5]), lam_g))
+    lam_x, out = carry_multipliers(np.array([2, 7]), sol, np.array([1, 2, 5, 7]), 2)
+    assert np.array_equal(out, [0.0, 0.0, 1.0, 2.0, 0.0, 0.0, 3.0, 4.0])
+    assert np.array_equal(lam_x, [0.5, -0.5])
+
+
+def test_active_set_rounds_warm_start_from_the_last_rounds_multipliers_and_reach_the_full_optimum(moan, monkeypatch):
+    # A first subset of 8 scenarios grows over the rounds; every round after the first starts from
+    # the last one's multipliers (laid out for its scenarios), and the answer is the min-max over
+    # every scenario: the same worst case, to 1e-4 1/s, as one band solve carrying all of them.
+    from tmd_design.design import band as band_module
+    from tmd_design.design.formulation import FormulationOptions
+
+    problem = band_module.BandProblem(moan.ev, FormulationOptions(), 2, tracking=False)
+    calls = []
+    solve_band = band_module.BandProblem.solve_band
+
+    def spy(self, scen, *args, **kw):
+        sol = solve_band(self, scen, *args, **kw)
+        calls.append((len(scen), kw.get("multipliers"), sol))
+        return sol
+
+    monkeypatch.setattr(band_module, "ACTIVE_MAX_FIRST", 1)
+    monkeypatch.setattr(band_module.BandProblem, "solve_band", spy)
+    x0 = moan.space.center()
+    sol = problem.solve_active(moan.scenarios, "min_max_growth", x0)
+    assert len(calls) >= 2, "the active set never grew: the test does not exercise the warm start"
+    assert calls[0][1] is None
+    for (n_prev, _, prev), (n, carried, _) in zip(calls, calls[1:]):
+        assert carried is not None and carried[1].size == n * problem.band_size
+        assert np.count_nonzero(carried[1]) == np.count_nonzero(prev.multipliers[1])  # moved, none lost
+    monkeypatch.setattr(band_module.BandProblem, "solve_band", solve_band)
+    full = problem.solve_band(moan.scenarios, "min_max_growth", x0)
+    worst = moan.ev.growth(sol.x, moan.scenarios)[0].max()
+    assert worst == pytest.approx(moan.ev.growth(full.x, moan.scenarios)[0].max(), abs=1e-4)

@@ -394,6 +394,26 @@ def test_screening_is_a_lower_bound_and_finds_a_smooth_maximum(high):
     assert blunt.n_dense == 5 * len(s.corners) and blunt.worst_case_growth_rate <= full.worst_case_growth_rate + 1e-9
 
 
+def test_screened_points_move_to_the_local_worst_within_a_stride(high):
+    # The exchange loop adds a screening's worst points only after moving each to the worst growth
+    # rate within one screening stride: the moved point is never better than the coarse one, stays
+    # within the stride, its growth is the exact LAPACK value there, and it matches the full
+    # check's refined worst case (2001 points, its refinement between grid points) to 1e-9 1/s.
+    from tmd_design.design.refine import refine_points
+    from tmd_design.design.verify import screen_design, verify_design
+
+    s = setup(high, fast_spec())
+    x = np.array([0.15, 0.8141, 0.0153])  # the shipped min-max optimum, rounded (results/brake_moan_260hz)
+    blunt = screen_design(s.ev, x, s.scenarios, s.dense, s.counts, stride=10, refine=0)
+    i = np.array([blunt.dense_index])
+    moved, g = refine_points(s.ev, x, blunt.dense.subset(i), blunt.dense_growth[i], s.axes, s.screen_halfwidth)
+    r0, r1 = blunt.dense.uncertain[i[0], 0], moved.uncertain[0, 0]
+    assert g[0] >= blunt.dense_growth[i[0]] and abs(r1 - r0) <= s.screen_halfwidth[0] + 1e-15
+    assert g[0] == pytest.approx(s.ev.growth(x, moved)[0][0], abs=1e-12)
+    full = verify_design(s.ev, x, s.scenarios, s.axes, s.corners, s.counts, s.dense)
+    assert g[0] == pytest.approx(full.dense_worst_growth_rate, abs=1e-9)
+
+
 def test_reported_design_always_has_the_full_dense_check(high):
     # The exchange loop stops only on a full check, whatever the screening said.
     spec = fast_spec()

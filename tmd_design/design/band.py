@@ -55,6 +55,12 @@ BAND_MAX_ITER = 150
 BAND_MU_INIT = 1e-3
 ACTIVE_ROUNDS = 12  # scenario exchanges inside one solve before it carries every scenario
 ACTIVE_MAX_FIRST = 64  # most scenarios in the first subset
+# A round after the first starts from the last round's answer and multipliers (the added
+# scenarios' at zero), with a small barrier: cold, each round took about as many iterations as the
+# first (measured, 8-DOF chain with 3 TMDs: 48-128 per round, 320-689 per start); warm, 15-35
+# after the first round, 153-339 per start, and the starts that stalled converged.
+WARM_OPTIONS = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_mult_bound_push": 1e-9,
+                "warm_start_slack_bound_push": 1e-9, "mu_init": 1e-6}
 ACTIVE_TOLERANCE_PER_S = 1e-6  # an inactive scenario this far above the bound joins the set
 ACTIVE_WINDOW = 1.0  # first set: the scenarios within this many sigma_scale of the worst at x0
 # (measured on the 64-DOF chain: 0.1 let 47-92 of 105 scenarios join over the rounds, slower)
@@ -168,7 +174,7 @@ class BandProblem:
         self.free, self.span = self.box.free, self.box.span
         self.to_unit, self.from_unit = self.box.to_unit, self.box.from_unit
 
-    def _solver(self, model: _BandModel, objective: str, n_g: int):
+    def _solver(self, model: _BandModel, objective: str, n_g: int, warm_start: bool = False):
         nu = self.free.size
         W = ca.MX.sym("w", nu + 1)
         g = _Constraints(model, nu + 1, n_g)
@@ -177,6 +183,8 @@ class BandProblem:
             "print_level": 0, "sb": "yes", "max_iter": min(o.max_iter, BAND_MAX_ITER), "tol": o.tol,
             "acceptable_tol": o.acceptable_tol, "constr_viol_tol": o.feasibility_tol,
             "hessian_approximation": "limited-memory", "mu_strategy": "monotone", "mu_init": BAND_MU_INIT}}
+        if warm_start:
+            opts["ipopt"].update(WARM_OPTIONS)
         return ca.nlpsol("tmd_band", "ipopt", {"x": W, "f": self.box.objective(W[:nu], W[nu], objective, o.regularisation), "g": g(W)}, opts), g
 
     def solve(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
@@ -225,10 +233,13 @@ class BandProblem:
         near = order[g[order] >= g[order[0]] - ACTIVE_WINDOW * self.options.sigma_scale_per_s]
         active = np.sort(order[: max(step, min(near.size, ACTIVE_MAX_FIRST))])
         iterations, elapsed = 0, 0.0
+        last = None  # (active set, solution) of the last round, for the next one's warm start
         for round_ in range(ACTIVE_ROUNDS + 1):
             if round_ == ACTIVE_ROUNDS:
                 active = np.arange(len(scen))
-            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm, (x0, lam[active]))
+            carried = None if last is None else carry_multipliers(*last, active, self.band_size)
+            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm, (x0, lam[active]),
+                                  multipliers=carried)
             iterations, elapsed = iterations + sol.iterations, elapsed + sol.time_s
             lam = self.ev.spectra(sol.x, scen)
             g = lam.real.max(axis=1)
@@ -240,6 +251,7 @@ class BandProblem:
             # An active scenario above the bound is an eigenvalue the tracker did not follow: the
             # next solve re-seeds it by LAPACK at this answer.
             above = above[np.argsort(-g[above], kind="stable")[:step]]
+            last = (active, sol)
             active, x0, warm = np.union1d(active, above), sol.x, sol
         return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen)), g
 
@@ -267,9 +279,10 @@ class BandProblem:
                        n_scenarios=len(scen))
 
     def solve_band(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
-                   warm: NLPSolution | None = None, spectra=None) -> NLPSolution:
+                   warm: NLPSolution | None = None, spectra=None, multipliers=None) -> NLPSolution:
         """One IPOPT solve of the band NLP on ``scen`` from design ``x0`` (``warm``: its epigraph
-        value; ``spectra``: (x0, LAPACK eigenvalues on ``scen``), when already computed)."""
+        value; ``spectra``: (x0, LAPACK eigenvalues on ``scen``), when already computed;
+        ``multipliers``: (lam_x, lam_g) to warm-start IPOPT from, see :func:`carry_multipliers`)."""
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
         sig = self.options.sigma_scale_per_s
@@ -282,10 +295,11 @@ class BandProblem:
         z_hi = -margin_per_s / sig if objective == "min_mass" else np.inf
         z0 = min(z0, z_hi)
         n_g = len(scen) * self.band_size
-        solver, _keep = self._solver(model, objective, n_g)
+        solver, _keep = self._solver(model, objective, n_g, multipliers is not None)
         t0 = time.perf_counter()
+        extra = {} if multipliers is None else {"lam_x0": multipliers[0], "lam_g0": multipliers[1]}
         sol = solver(x0=np.concatenate([u0, [z0]]), lbx=np.concatenate([np.zeros(u0.size), [-np.inf]]),
-                     ubx=np.concatenate([np.ones(u0.size), [z_hi]]), lbg=-np.inf, ubg=0.0)
+                     ubx=np.concatenate([np.ones(u0.size), [z_hi]]), lbg=-np.inf, ubg=0.0, **extra)
         elapsed = time.perf_counter() - t0
         st = solver.stats()
         wv = np.array(sol["x"]).ravel()
@@ -295,4 +309,18 @@ class BandProblem:
         return NLPSolution(x=self.from_unit(wv[:-1]), z=float(wv[-1]), growth_bound_per_s=float(wv[-1]) * sig,
                            status=status, success=status in SUCCESS, iterations=int(st.get("iter_count", -1)),
                            time_s=elapsed, constraint_violation=viol, objective=float(sol["f"]),
-                           n_scenarios=len(scen), w=wv)
+                           n_scenarios=len(scen), w=wv,
+                           multipliers=(np.array(sol["lam_x"]).ravel(), np.array(sol["lam_g"]).ravel()))
+
+
+def carry_multipliers(active: np.ndarray, sol: NLPSolution, grown: np.ndarray,
+                      band_size: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """``sol``'s IPOPT multipliers (on the sorted scenario subset ``active``) laid out for the
+    sorted superset ``grown``: each scenario's band rows keep theirs, the added ones start at
+    zero. None if ``sol`` kept none."""
+    if sol.multipliers is None:
+        return None
+    lam_x, lam_g = sol.multipliers
+    out = np.zeros((grown.size, band_size))
+    out[np.searchsorted(grown, active)] = lam_g.reshape(active.size, band_size)
+    return lam_x, out.ravel()

@@ -5,7 +5,12 @@ scenarios and on a strided part of the dense grid refined around its worst point
 of the dense worst case, see ``screen_design``), then alternate "add the worst dense point,
 re-solve warm" until the dense worst case agrees with the sampled one (``exchange_tolerance_per_s``
 or relative) or the round cap. The loop stops only on a full check (every dense point), so the
-final answer always has one; a screening can only prove a gap.
+final answer always has one; a screening can only prove a gap. After a re-solve the checks go
+from cheap to complete, each only when the one before found no gap: the last check's worst
+points, a screening, the full check (measured, 8-DOF chain with 3 TMDs and 50,115 dense points:
+every round's gap was found before the full check, 17.8 -> 6.7 s of checks). Points added from a
+probe or a screening are first moved to the worst within a screening stride (:mod:`.refine`), as
+the full check's refinement moves its worst grid points.
 
 Screenings are skipped where they cannot change the selection: a start whose sampled worst case,
 or its exact growth at the winner's worst screened points (both lower bounds), does not beat the
@@ -25,6 +30,7 @@ from ..forking import can_fork, cores, fork_map
 from ..progress import RunOptions, progress, status
 from ..spec.design import DesignSpec
 from .formulation import NLPSolution
+from .refine import refine_points
 from .scenarios import point_scenarios
 from .setup import Setup
 from .space import DesignSpace
@@ -210,17 +216,25 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
            for x0, c in zip(x_starts, cands)]
     sol = best.sol
     scen, rounds = s.scenarios, 0
+    screened = True  # the winner's check is a screening at least
     while True:
         # Stopping needs an upper bound of the dense worst case: a screening only proves a gap.
-        stop = (converged(v, spec) or rounds >= spec.verification.max_exchange_rounds
-                or (witness and v.worst_case_growth_rate <= limit))
+        capped = rounds >= spec.verification.max_exchange_rounds or (witness and v.worst_case_growth_rate <= limit)
+        stop = capped or converged(v, spec)
         if stop and not v.complete:
-            v = clock.lapack(s.verify, sol.x, scen)
+            # Probes that show no gap are followed by a screening (about an eighth of the dense
+            # grid) before the full check: the gap an exchange round needs is usually found there.
+            v = clock.lapack(s.verify if screened or capped else s.screen, sol.x, scen)
+            screened = True
             continue
         if stop:
             break
         i = exchange_points(v, s.space.n_tmd)
         add = point_scenarios(s.host, v.dense.axis_names, v.dense.uncertain[i], v.dense.tolerance_factors[i])
+        if not v.complete:
+            # a screening's worst points lie on its coarse grid: each moves to the worst within a
+            # screening stride first, as the full check's refinement does (exact LAPACK values)
+            add = refine_points(s.ev, sol.x, add, v.dense_growth[i], s.axes, s.screen_halfwidth)[0]
         scen = scen.concat(add)
         rounds += 1
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
@@ -229,6 +243,7 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
         # points first; a gap there already justifies the next exchange, else (loop top) check in full.
         top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
         v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top))
+        screened = False
         status(f"  exchange {rounds}: added {len(add)} point(s), worst {add.where(0)}, {sol.status}, "
                f"gap at the probed points {v.gap:.2e} 1/s", options)
     return sol, v, scen, rounds, log

@@ -49,19 +49,27 @@ def refine_worst(ev, x: np.ndarray, dense: ScenarioSet, g_dense: np.ndarray, cou
     g = np.asarray(g_dense).reshape(counts + (n_corners,))
     cand = _local_maxima(g)
     cand = cand[np.argsort(g.ravel()[cand])[::-1][:top]]
-    names = dense.axis_names
     spacing = [(a.high - a.low) / max(c - 1, 1) for a, c in zip(axes, counts)]
+    return refine_points(ev, x, dense.subset(cand), g.ravel()[cand], axes, spacing)
+
+
+def refine_points(ev, x: np.ndarray, points: ScenarioSet, g_points: np.ndarray, axes: Sequence[UncertainAxis],
+                  halfwidth: Sequence[float]) -> tuple[ScenarioSet | None, np.ndarray]:
+    """Each point moved to the worst growth rate within ``halfwidth`` of it per axis (same
+    tolerance corner), by bounded searches along one axis at a time; returns the moved points
+    (None if there are none) and their LAPACK growth rates [1/s], never below the points' own."""
+    names = points.axis_names
 
     def search(i: int) -> tuple[np.ndarray, np.ndarray, float]:
-        u, f = dense.uncertain[i].copy(), dense.tolerance_factors[i]
+        u, f = points.uncertain[i].copy(), points.tolerance_factors[i]
 
         def grow(v: np.ndarray) -> float:
             return float(ev.growth(x, point_scenarios(ev.host, names, v[None], f[None]))[0, 0])
 
-        best = float(g.ravel()[i])
+        best = float(g_points[i])
         for _ in range(1 if len(axes) == 1 else 2):
             for k, a in enumerate(axes):
-                lo, hi = max(a.low, u[k] - spacing[k]), min(a.high, u[k] + spacing[k])
+                lo, hi = max(a.low, u[k] - halfwidth[k]), min(a.high, u[k] + halfwidth[k])
                 if hi <= lo:
                     continue
 
@@ -76,7 +84,7 @@ def refine_worst(ev, x: np.ndarray, dense: ScenarioSet, g_dense: np.ndarray, cou
                     best, u[k] = -float(res.fun), float(res.x)
         return u, f, best
 
-    found = thread_map(search, cand)  # independent searches, one LAPACK matrix at a time each
+    found = thread_map(search, range(len(points)))  # independent searches, one LAPACK matrix at a time each
     values, factors, growth = [r[0] for r in found], [r[1] for r in found], [r[2] for r in found]
     if not values:
         return None, np.zeros(0)

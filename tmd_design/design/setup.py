@@ -15,6 +15,8 @@ from .scenarios import ScenarioSet, UncertainAxis, scenario_corners, scenario_pr
 from .space import DesignSpace
 from .verify import Evaluator, Verification, dense_counts, screen_design, verify_design
 
+SCREEN_STRIDE = 10  # dense points per coarse point of a screening, per axis
+
 
 @dataclass(frozen=True)
 class Setup:
@@ -36,9 +38,14 @@ class Setup:
         """The full check: LAPACK on the scenarios and on every dense point."""
         return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense, scenario_growth)
 
+    @property
+    def screen_halfwidth(self) -> list[float]:
+        """Per uncertain axis, the spacing of :meth:`screen`'s coarse points."""
+        return [SCREEN_STRIDE * (a.high - a.low) / max(c - 1, 1) for a, c in zip(self.axes, self.counts)]
+
     def screen(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
         """The screening check (a lower bound of :meth:`verify`'s worst case, ``complete=False``)."""
-        return screen_design(self.ev, x, scen, self.dense, self.counts, scenario_growth=scenario_growth)
+        return screen_design(self.ev, x, scen, self.dense, self.counts, SCREEN_STRIDE, scenario_growth=scenario_growth)
 
 
 def setup(host: SymbolicModel, spec: DesignSpec) -> Setup:
