@@ -179,3 +179,32 @@ def test_active_set_rounds_warm_start_from_the_last_rounds_multipliers_and_reach
     full = problem.solve_band(moan.scenarios, "min_max_growth", x0)
     worst = moan.ev.growth(sol.x, moan.scenarios)[0].max()
     assert worst == pytest.approx(moan.ev.growth(full.x, moan.scenarios)[0].max(), abs=1e-4)
+
+
+def test_a_re_solve_on_appended_scenarios_starts_from_the_last_answers_multipliers(moan, monkeypatch):
+    # The exchange loop appends scenarios and re-solves warm: the first round then already carries
+    # the last answer's active scenarios with their multipliers (and the answer is the min-max of
+    # the grown set, as a cold solve finds it, to 1e-4 1/s).
+    from tmd_design.design import band as band_module
+    from tmd_design.design.formulation import FormulationOptions
+
+    problem = band_module.BandProblem(moan.ev, FormulationOptions(), 2, tracking=False)
+    first, extra = moan.scenarios.subset(np.arange(0, 25, 2)), moan.scenarios.subset(np.arange(1, 25, 2))
+    x0 = moan.space.center()
+    sol = problem.solve_active(first, "min_max_growth", x0)
+    assert sol.active is not None and sol.multipliers[1].size == sol.active.size * problem.band_size
+    grown = first.concat(extra)
+    calls = []
+    solve_band = band_module.BandProblem.solve_band
+
+    def spy(self, scen, *args, **kw):
+        calls.append(kw.get("multipliers"))
+        return solve_band(self, scen, *args, **kw)
+
+    monkeypatch.setattr(band_module.BandProblem, "solve_band", spy)
+    again = problem.solve_active(grown, "min_max_growth", sol.x, warm=sol)
+    assert calls[0] is not None and np.count_nonzero(calls[0][1]) == np.count_nonzero(sol.multipliers[1])
+    monkeypatch.setattr(band_module.BandProblem, "solve_band", solve_band)
+    cold = problem.solve_active(grown, "min_max_growth", x0)
+    worst = [moan.ev.growth(s.x, grown)[0].max() for s in (again, cold)]
+    assert worst[0] == pytest.approx(worst[1], abs=1e-4)

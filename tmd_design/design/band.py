@@ -219,7 +219,10 @@ class BandProblem:
         same LAPACK check also catches an active scenario whose spectral abscissa the tracker did
         not follow: that solve is repeated, re-seeded at its answer. The answer satisfies the
         epigraph on every scenario (to ``ACTIVE_TOLERANCE_PER_S``); after ``ACTIVE_ROUNDS`` rounds
-        the last solve carries them all.
+        the last solve carries them all. Every round after the first starts IPOPT from the last
+        round's answer and multipliers (``WARM_OPTIONS``); so does the first, with the scenarios
+        ``warm`` carried, when ``warm`` is a band answer on the first scenarios of ``scen`` (the
+        exchange loop appends scenarios and re-solves).
         """
         return self._solve_active(scen, objective, x0, margin_per_s, warm)[0]
 
@@ -234,6 +237,10 @@ class BandProblem:
         active = np.sort(order[: max(step, min(near.size, ACTIVE_MAX_FIRST))])
         iterations, elapsed = 0, 0.0
         last = None  # (active set, solution) of the last round, for the next one's warm start
+        if _carries(warm, len(scen), self.band_size):
+            # a re-solve on a superset of warm's scenarios (the exchange loop appends): its active
+            # scenarios join, with their multipliers
+            active, last = np.union1d(active, warm.active), (warm.active, warm)
         for round_ in range(ACTIVE_ROUNDS + 1):
             if round_ == ACTIVE_ROUNDS:
                 active = np.arange(len(scen))
@@ -253,7 +260,7 @@ class BandProblem:
             above = above[np.argsort(-g[above], kind="stable")[:step]]
             last = (active, sol)
             active, x0, warm = np.union1d(active, above), sol.x, sol
-        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen)), g
+        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen), active=active), g
 
     def _near_active(self, g: np.ndarray, count: int = POLISH_SCENARIOS) -> np.ndarray:
         """The scenarios whose spectral abscissa ``g`` is within ``sigma_scale`` of the worst."""
@@ -324,3 +331,10 @@ def carry_multipliers(active: np.ndarray, sol: NLPSolution, grown: np.ndarray,
     out = np.zeros((grown.size, band_size))
     out[np.searchsorted(grown, active)] = lam_g.reshape(active.size, band_size)
     return lam_x, out.ravel()
+
+
+def _carries(warm: NLPSolution | None, n_scenarios: int, band_size: int) -> bool:
+    """Whether ``warm`` holds band multipliers for scenarios of a set of ``n_scenarios``."""
+    return (warm is not None and warm.active is not None and warm.multipliers is not None
+            and warm.active.size > 0 and int(warm.active.max()) < n_scenarios
+            and warm.multipliers[1].size == warm.active.size * band_size)

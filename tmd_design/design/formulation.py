@@ -306,8 +306,10 @@ class NLPSolution:
     # LAPACK spectral abscissa [1/s] at x of every scenario the solve was given, where the solve
     # computed it anyway (the band solve's last check): callers reuse it instead of recomputing
     scenario_growth: np.ndarray | None = field(default=None, repr=False)
-    # IPOPT's bound and constraint multipliers at the answer (lam_x, lam_g), where kept for a warm start
+    # IPOPT's bound and constraint multipliers at the answer (lam_x, lam_g), where kept for a warm
+    # start, and (band solves) the indices of the scenarios whose rows lam_g holds
     multipliers: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+    active: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def primal_feasible(self) -> bool:
