@@ -77,7 +77,9 @@ def one(contender: str, n: int, n_tmd: int, formulation: str = "auto") -> dict[s
         r = design_tmd(host, spec, RunOptions(quiet=True))
         t = time.perf_counter() - t0
         o = r.optimality
-        return {"time_s": t, "verification_time_s": r.verification_time_s, "sensitivity_time_s": r.sensitivity_time_s,
+        # its time includes its own dense verification
+        return {"time_s": t, "time_to_verified_s": t, "verification_time_s": r.verification_time_s,
+                "sensitivity_time_s": r.sensitivity_time_s,
                 "worst_case_growth_rate": r.worst_case_growth_rate, "verified": r.verified,
                 "x": [float(a) for a in r.x], "solver_status": r.solver_status, "iterations": r.iterations,
                 "n_scenarios": r.n_scenarios, "n_dense": r.n_dense, "exchange_rounds": r.exchange_rounds,
@@ -104,7 +106,7 @@ def one(contender: str, n: int, n_tmd: int, formulation: str = "auto") -> dict[s
         b = bl.de(s.ev, s.scenarios, s.axes, s.corners, s.counts, "min_max_growth", 0.0, 0, 15, 300, 1e-8, 1e-3,
                   early_rejection=False)
         t = b.time_s
-        return {"time_s": t, "verification_time_s": 0.0, "worst_case_growth_rate": b.worst_case_growth_rate,
+        return {"time_s": t, "time_to_verified_s": t, "worst_case_growth_rate": b.worst_case_growth_rate,
                 "x": [float(a) for a in b.x],
                 "nfev": b.settings["nfev"], "nit": b.settings["nit"], "note": "time includes its dense verification"}
     else:
@@ -112,7 +114,8 @@ def one(contender: str, n: int, n_tmd: int, formulation: str = "auto") -> dict[s
     t = time.perf_counter() - t0
     t1 = time.perf_counter()
     v = s.verify(np.asarray(x, float), s.scenarios)
-    return {"time_s": t, "verification_time_s": time.perf_counter() - t1,
+    t_verify = time.perf_counter() - t1
+    return {"time_s": t, "time_to_verified_s": t + t_verify, "verification_time_s": t_verify,
             "worst_case_growth_rate": v.worst_case_growth_rate, "x": [float(a) for a in x], **extra}
 
 
@@ -185,9 +188,8 @@ def _summary(runs: list[dict]) -> dict[str, Any]:
         return {"status": runs[0]["status"], "message": runs[0].get("message", ""), "runs": runs}
     times = [r["time_s"] for r in ok]
     # to a verified answer: the contender's optimisation plus the same dense verification as the
-    # designer's (whose own time includes it; differential_evolution's time includes it too)
-    verified = [r["time_s"] + (r.get("verification_time_s", 0.0) if r is not None and "optimality" not in r else 0.0)
-                for r in ok]
+    # designer's (each run says what that took, see ``one``)
+    verified = [r["time_to_verified_s"] for r in ok]
     last = ok[-1]
     return {"status": "ok", "median_time_s": statistics.median(times), "times_s": times,
             "median_time_to_verified_s": statistics.median(verified),
