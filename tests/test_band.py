@@ -87,6 +87,26 @@ def test_the_optimum_at_a_coalescence_is_found_by_the_band_designer():
     np.testing.assert_allclose(r.x[1:], [1 / (1 + mu), np.sqrt(mu / (1 + mu))], rtol=1e-3)
 
 
+def test_coalescence_is_recognised_from_the_eigenvalues_alone():
+    # A band solve decides whether to polish from the LAPACK eigenvalues it already holds (no
+    # eigenvectors): the band they give is the eigenvector band's (1e-12 relative, same LAPACK
+    # Hessenberg-QR), and the pair at Krenk's exceptional point is a cluster there, while a detuned
+    # design (tuning 0.8) is none.
+    from tmd_design.design.band import BandProblem
+    from tmd_design.design.eigen_band import band_eigenvalues
+
+    w0, mu = 2 * np.pi * 10.0, 0.05
+    host, spec = krenk_problem(w0, mu, solver={"formulation": "band"})
+    s = setup(host, spec)
+    problem = BandProblem(s.ev, band_size=2)
+    at = np.array([mu, 1 / (1 + mu), np.sqrt(mu / (1 + mu))])  # the exceptional point (closed form)
+    for x, coalescing in ((at, True), (np.array([mu, 0.8, 0.1]), False)):
+        lam = s.ev.spectra(x, s.scenarios)
+        lb = band_eigenvalues(lam, host.n_dof + 1, 2)
+        np.testing.assert_allclose(lb, band(s.ev, x, s.scenarios, 2).eigenvalues, rtol=1e-12)
+        assert problem._coalescing(lam) is coalescing
+
+
 @pytest.mark.parametrize("objective", ["min_max_growth", "min_mass"])
 def test_band_and_factor_designers_agree_on_the_shipped_host(objective):
     # Same problem, two formulations: the same verified optimum (the factor form is the reference

@@ -414,6 +414,35 @@ def test_screened_points_move_to_the_local_worst_within_a_stride(high):
     assert g[0] == pytest.approx(full.dense_worst_growth_rate, abs=1e-9)
 
 
+def test_full_check_after_a_screening_reuses_its_points_and_matches_a_fresh_one(high):
+    # The full check of a screened design takes the screening's LAPACK values instead of computing
+    # them again: the same worst case, point and per-point growth rates as a check from scratch
+    # (the same LAPACK routine on the same matrices, so equal to the last bit), and only the
+    # points the screening did not hold are computed.
+    from tmd_design.design.verify import screen_design, verify_design
+
+    s = setup(high, fast_spec())
+    x = np.array([0.15, 0.8141, 0.0153])  # the shipped min-max optimum, rounded (results/brake_moan_260hz)
+    scr = screen_design(s.ev, x, s.scenarios, s.dense, s.counts)
+    fresh = verify_design(s.ev, x, s.scenarios, s.axes, s.corners, s.counts, s.dense)
+    calls = []
+
+    class Counting:
+        def __getattr__(self, name):
+            return getattr(s.ev, name)
+
+        def growth(self, X, scen):
+            calls.append(len(scen))
+            return s.ev.growth(X, scen)
+
+    reused = verify_design(Counting(), x, s.scenarios, s.axes, s.corners, s.counts, s.dense, screened=scr)
+    assert reused.worst_case_growth_rate == fresh.worst_case_growth_rate
+    assert reused.worst_case_at == fresh.worst_case_at and reused.n_dense == fresh.n_dense
+    np.testing.assert_array_equal(reused.dense_growth, fresh.dense_growth)
+    assert scr.grid_index is not None and len(scr.grid_index) == scr.n_dense
+    assert calls[1] == len(s.dense) - scr.n_dense  # after the scenarios: the unscreened points only
+
+
 def test_reported_design_always_has_the_full_dense_check(high):
     # The exchange loop stops only on a full check, whatever the screening said.
     spec = fast_spec()

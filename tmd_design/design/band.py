@@ -36,7 +36,7 @@ from dataclasses import replace
 import casadi as ca
 import numpy as np
 
-from .eigen_band import band
+from .eigen_band import band, band_eigenvalues, clusters
 from .formulation import OBJECTIVES, SUCCESS, FormulationOptions, NLPSolution
 from .lifted_band import LiftedBandProblem
 from .receptance import BandTracker, PoleCache
@@ -174,6 +174,12 @@ class BandProblem:
         self.free, self.span = self.box.free, self.box.span
         self.to_unit, self.from_unit = self.box.to_unit, self.box.from_unit
 
+    def prepare(self, scen: ScenarioSet) -> None:
+        """Decompose the hosts of ``scen`` now (tracking only): solves forked afterwards inherit
+        them instead of each decomposing the same hosts again."""
+        if self.tracking:
+            self.poles.poles(scen)
+
     def _solver(self, model: _BandModel, objective: str, n_g: int, warm_start: bool = False):
         nu = self.free.size
         W = ca.MX.sym("w", nu + 1)
@@ -191,10 +197,11 @@ class BandProblem:
               warm: NLPSolution | None = None) -> NLPSolution:
         """The band solve on the active scenarios (see :meth:`solve_active`), polished by the
         lifted band where it stalled or ends at a coalescence."""
-        first, g = self._solve_active(scen, objective, x0, margin_per_s, warm)
+        first, lam = self._solve_active(scen, objective, x0, margin_per_s, warm)
+        g = lam.real.max(axis=1)
         first = replace(first, scenario_growth=g)
         active = self._near_active(g)
-        if first.success and not self._coalescing(scen.subset(active), first.x):
+        if first.success and not self._coalescing(lam[active]):
             return first
         # After a stalled band solve the polish gets the band's iteration cap, not IPOPT's full one:
         # every long polish measured after a stall ended no better than the stall (500 iterations
@@ -227,7 +234,7 @@ class BandProblem:
         return self._solve_active(scen, objective, x0, margin_per_s, warm)[0]
 
     def _solve_active(self, scen, objective, x0, margin_per_s, warm) -> tuple[NLPSolution, np.ndarray]:
-        """:meth:`solve_active`, and the LAPACK spectral abscissa of every scenario at its answer."""
+        """:meth:`solve_active`, and the LAPACK eigenvalues of every scenario at its answer."""
         x0 = self.space.clip(x0)
         lam = self.ev.spectra(x0, scen)  # the active set's pick, and the tracker's first seeds
         g = lam.real.max(axis=1)
@@ -260,15 +267,18 @@ class BandProblem:
             above = above[np.argsort(-g[above], kind="stable")[:step]]
             last = (active, sol)
             active, x0, warm = np.union1d(active, above), sol.x, sol
-        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen), active=active), g
+        return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen), active=active), lam
 
     def _near_active(self, g: np.ndarray, count: int = POLISH_SCENARIOS) -> np.ndarray:
         """The scenarios whose spectral abscissa ``g`` is within ``sigma_scale`` of the worst."""
         order = np.argsort(-g)[:count]
         return np.sort(order[g[order] >= g[order[0]] - self.options.sigma_scale_per_s])
 
-    def _coalescing(self, scen: ScenarioSet, x: np.ndarray) -> bool:
-        return bool(np.any(band(self.ev, x, scen, self.band_size, self.cluster_gap).partner[:, :2] >= 0))
+    def _coalescing(self, lam: np.ndarray) -> bool:
+        """Whether one of the two top band slots of LAPACK eigenvalues ``lam`` (scenarios x all)
+        has a cluster partner (:func:`.eigen_band.clusters`)."""
+        lb = band_eigenvalues(lam, self.ev.host.n_dof + self.space.n_tmd, self.band_size)
+        return bool(np.any(clusters(lb, self.cluster_gap * self.space.omega_ref_rad_per_s)[:, :2] >= 0))
 
     def _better(self, scen, objective, margin_per_s, a: NLPSolution, b: NLPSolution) -> NLPSolution:
         """Of two solutions, the better by LAPACK on every scenario (min_mass: feasible, then lighter);

@@ -70,6 +70,12 @@ def _upper_order(lam: np.ndarray, n_dof: int) -> np.ndarray:
     return order[:, :n_dof]
 
 
+def band_eigenvalues(lam: np.ndarray, n_dof: int, size: int) -> np.ndarray:
+    """The ``size`` band eigenvalues (:func:`_upper_order`) of every row of eigenvalues ``lam``."""
+    idx = _upper_order(lam, n_dof)[:, :size]
+    return np.take_along_axis(lam, idx, axis=1)
+
+
 def tmd_si_derivatives(ev: Evaluator, x: np.ndarray, scen: ScenarioSet) -> tuple[np.ndarray, ...]:
     """(m, k, d) per scenario and TMD, shape (S, n_tmd), and their derivatives with respect to the
     design vector x, shape (S, n_tmd, n_x) each (tolerance factors included)."""
@@ -105,8 +111,7 @@ def band(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, size: int, cluster_gap
     W = batched(np.linalg.inv, V)
     S = len(scen)
     idx = _upper_order(lam, n)[:, :size]
-    rows = np.arange(S)[:, None]
-    lb = lam[rows, idx]  # (S, K)
+    lb = np.take_along_axis(lam, idx, axis=1)  # (S, K), as band_eigenvalues
     q = np.take_along_axis(V[:, :n, :], idx[:, None, :], axis=2)  # (S, n, K) displacement halves
     w2 = np.take_along_axis(W[:, :, n:], idx[:, :, None], axis=1).transpose(0, 2, 1)  # (S, n, K) left rows
     z = np.linalg.solve(M.transpose(0, 2, 1), w2)  # z^T = M^-T w2^T, column per eigenvalue

@@ -59,6 +59,9 @@ def solve_starts(s: Setup, objective: str, x_starts: np.ndarray, margin: float) 
     """
     if len(x_starts) < 2 or s.host.n_dof < PARALLEL_MIN_DOF or not can_fork():
         return None
+    prepare = getattr(s.problem, "prepare", None)  # the band NLP's host poles, shared by the forks
+    if prepare is not None:
+        prepare(s.scenarios)
     calls = [partial(s.problem.solve, s.scenarios, objective, x0, margin_per_s=margin) for x0 in x_starts]
     return fork_map(calls, workers=min(len(calls), 2 * cores()))
 
@@ -136,7 +139,7 @@ class _Candidate:
     def full_check(self) -> Verification:
         """Replace the screening by the full dense check (computed once)."""
         if self._v is None or not self._v.complete:
-            self._v = self.clock.lapack(self.s.verify, self.sol.x, self.s.scenarios, self.scenario_growth)
+            self._v = self.clock.lapack(self.s.verify, self.sol.x, self.s.scenarios, self.scenario_growth, self._v)
         return self._v
 
     def share(self, other: "_Candidate") -> None:
@@ -216,6 +219,7 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
            for x0, c in zip(x_starts, cands)]
     sol = best.sol
     scen, rounds = s.scenarios, 0
+    g_scen = best.scenario_growth  # LAPACK growth of sol on scen, for every check of sol
     screened = True  # the winner's check is a screening at least
     while True:
         # Stopping needs an upper bound of the dense worst case: a screening only proves a gap.
@@ -224,7 +228,11 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
         if stop and not v.complete:
             # Probes that show no gap are followed by a screening (about an eighth of the dense
             # grid) before the full check: the gap an exchange round needs is usually found there.
-            v = clock.lapack(s.verify if screened or capped else s.screen, sol.x, scen)
+            # The full check after a screening of the same design reuses the screened points.
+            if screened or capped:
+                v = clock.lapack(s.verify, sol.x, scen, g_scen, v if v.grid_index is not None else None)
+            else:
+                v = clock.lapack(s.screen, sol.x, scen, g_scen)
             screened = True
             continue
         if stop:
@@ -239,10 +247,12 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
         rounds += 1
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
         clock.ipopt += sol.time_s
+        g = sol.scenario_growth
+        g_scen = g if g is not None and len(g) == len(scen) else clock.lapack(s.ev.growth, sol.x, scen)[0]
         # The worst case usually moves to a neighbour of the last one: probe the last check's worst
         # points first; a gap there already justifies the next exchange, else (loop top) check in full.
         top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]
-        v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top))
+        v = clock.lapack(check_points, s.ev, sol.x, scen, v.dense.subset(top), g_scen)
         screened = False
         status(f"  exchange {rounds}: added {len(add)} point(s), worst {add.where(0)}, {sol.status}, "
                f"gap at the probed points {v.gap:.2e} 1/s", options)

@@ -34,9 +34,12 @@ class Setup:
     dense: ScenarioSet
     dense_nominal: ScenarioSet
 
-    def verify(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None) -> Verification:
-        """The full check: LAPACK on the scenarios and on every dense point."""
-        return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense, scenario_growth)
+    def verify(self, x: np.ndarray, scen: ScenarioSet, scenario_growth: np.ndarray | None = None,
+               screened: Verification | None = None) -> Verification:
+        """The full check: LAPACK on the scenarios and on every dense point (those of a
+        ``screened`` check of the same ``x`` reused)."""
+        return verify_design(self.ev, x, scen, self.axes, self.corners, self.counts, self.dense, scenario_growth,
+                             screened)
 
     @property
     def screen_halfwidth(self) -> list[float]:

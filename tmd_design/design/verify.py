@@ -140,6 +140,8 @@ class Verification:
     dense_growth: np.ndarray = field(repr=False)
     complete: bool = True  # False: a screening check on part of the dense grid (a lower bound)
     n_refined: int = 0  # points added by the local refinement of the grid's worst (see .refine)
+    # a screening's points as indices into the dense grid it screened (aligned with dense_growth)
+    grid_index: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def gap(self) -> float:
@@ -156,23 +158,40 @@ def verify_design(
     counts: Sequence[int],
     dense: ScenarioSet | None = None,
     scenario_growth: np.ndarray | None = None,
+    screened: Verification | None = None,
 ) -> Verification:
     """Worst case of design ``x`` over the scenarios and a uniform dense grid (x tolerance corners),
     with the grid's worst local maxima refined by a bounded search (:mod:`.refine`).
 
     ``dense`` may pass that grid precomputed (it must be the one ``axes, corners, counts`` give);
-    ``scenario_growth`` the LAPACK growth rates of ``x`` on ``scen`` when already computed.
+    ``scenario_growth`` the LAPACK growth rates of ``x`` on ``scen`` when already computed;
+    ``screened`` a :func:`screen_design` of the same ``x`` on that grid, whose points are not
+    computed again (the same LAPACK values).
     """
     g_s = _scenario_growth(ev, x, scen, scenario_growth)
     if dense is None:
         dense = scenario_product(ev.host, axes, corners, counts=counts, sampling="uniform")
-    g_d = ev.growth(x, dense)[0]
+    g_d = _dense_growth(ev, x, dense, screened)
     refined, g_r = refine_worst(ev, x, dense, g_d, counts, axes)
     if refined is None:
         return _verification(scen, g_s, dense, g_d, complete=True)
     # the grid's worst points refined locally (exact LAPACK values)
     return _verification(scen, g_s, dense.concat(refined), np.concatenate([g_d, g_r]), complete=True,
                          n_refined=len(refined))
+
+
+def _dense_growth(ev: Evaluator, x: np.ndarray, dense: ScenarioSet, screened: Verification | None) -> np.ndarray:
+    """LAPACK growth of ``x`` at every dense point; those ``screened`` holds are taken from it."""
+    if screened is None or screened.grid_index is None:
+        return ev.growth(x, dense)[0]
+    g = np.empty(len(dense))
+    known = np.zeros(len(dense), dtype=bool)
+    known[screened.grid_index] = True
+    g[screened.grid_index] = screened.dense_growth
+    rest = np.flatnonzero(~known)
+    if rest.size:
+        g[rest] = ev.growth(x, dense.subset(rest))[0]
+    return g
 
 
 def screen_design(
@@ -212,7 +231,8 @@ def screen_design(
     extra = np.setdiff1d(np.concatenate(near), coarse) if near else np.zeros(0, dtype=int)
     g_extra = ev.growth(x, dense.subset(extra))[0] if extra.size else np.zeros(0)
     idx = np.concatenate([coarse, extra])
-    return _verification(scen, g_s, dense.subset(idx), np.concatenate([g_coarse, g_extra]), complete=False)
+    return _verification(scen, g_s, dense.subset(idx), np.concatenate([g_coarse, g_extra]), complete=False,
+                         grid_index=idx)
 
 
 def check_points(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, points: ScenarioSet,
@@ -227,7 +247,7 @@ def _scenario_growth(ev: Evaluator, x: np.ndarray, scen: ScenarioSet, given: np.
 
 
 def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: np.ndarray, complete: bool,
-                  n_refined: int = 0) -> Verification:
+                  n_refined: int = 0, grid_index: np.ndarray | None = None) -> Verification:
     i_d, i_s = int(np.argmax(g_d)), int(np.argmax(g_s))
     if g_d[i_d] >= g_s[i_s]:
         at, fac, worst = dense.where(i_d), dense.tolerance_factors[i_d], float(g_d[i_d])
@@ -245,6 +265,7 @@ def _verification(scen: ScenarioSet, g_s: np.ndarray, dense: ScenarioSet, g_d: n
         dense_growth=g_d,
         complete=complete,
         n_refined=n_refined,
+        grid_index=grid_index,
     )
 
 
