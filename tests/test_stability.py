@@ -55,3 +55,18 @@ def test_thread_map_is_the_loop_in_order_and_its_batches_run_in_line():
     assert len(threaded) == 5
     for a, b in zip(threaded, loop):
         np.testing.assert_array_equal(a, b)
+
+
+def test_extremes_within_rounding_go_to_the_first_grid_point():
+    # A growth-rate plateau carries rounding noise (1e-15 here): the reported minimum is the first
+    # plateau point, whatever the noise; a minimum lower by more than the tolerance still wins.
+    from tmd_design.stability import first_extreme
+
+    rng = np.random.default_rng(3)
+    plateau = -5.0 + 1e-15 * rng.standard_normal(50)
+    assert first_extreme(plateau, 1e-9, "min") == 0 and first_extreme(-plateau, 1e-9, "max") == 0
+    dip = plateau.copy()
+    dip[31] -= 1e-6
+    assert first_extreme(dip, 1e-9, "min") == 31
+    with pytest.raises(ValueError):
+        first_extreme(dip, 1e-9, "lowest")

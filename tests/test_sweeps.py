@@ -52,6 +52,18 @@ def test_symmetric_damping_raises_the_critical_friction_to_0_44236(seed_space):
     assert r.main.coalescence["merge"] == pytest.approx([0.362], rel=1e-6)
 
 
+def test_closest_approach_of_a_coalescence_is_the_first_point_past_the_merge(seed_space):
+    # Past mu = 0.362 the undamped pair is a flutter pair with equal frequencies: the gap is zero
+    # up to rounding over the whole unstable interval, so the closest approach is the first grid
+    # point past the merge (0.36 + 0.006 on 101 points over [0, 0.6]), not wherever LAPACK's
+    # rounding happened to make the gap smallest (which moved it by tens of cells between CPUs).
+    r = sweep(seed_space, parameter="mu", range=(0.0, 0.6))
+    co = r.main.coalescence
+    assert co["merge"] == pytest.approx([0.362], rel=1e-6)
+    assert co["closest_approach_at"] == pytest.approx(0.366, abs=1e-12)
+    assert co["closest_gap_rad_per_s"] <= co["gap_tolerance_rad_per_s"]
+
+
 def test_strongly_asymmetric_damping_lowers_the_critical_friction(seed_space):
     # Damping-induced destabilisation (Ziegler's paradox): with dx << dy the damped system loses
     # stability below the undamped mu_crit = 0.362; the Hurwitz formula says by how much.

@@ -131,6 +131,23 @@ def neutral_tolerance_of(ev: np.ndarray) -> np.ndarray:
     return 10.0 * SQRT_EPS * np.abs(ev).max(axis=-1)
 
 
+def first_extreme(values: np.ndarray, tol: float, which: str = "min") -> int:
+    """Flat index of the first value (in grid order) within ``tol`` of the minimum (``"min"``) or
+    maximum (``"max"``).
+
+    A plain argmin picks among values equal up to rounding by their rounding: a growth-rate
+    plateau (modes that do not interact share one damping), or a frequency gap that is zero over
+    a whole flutter interval, moved a reported location by tens of grid cells between two CPUs'
+    LAPACK kernels. Ties within the numerical tolerance go to the first point instead.
+    """
+    v = np.ravel(np.asarray(values, dtype=float))
+    if which == "min":
+        return int(np.flatnonzero(v <= v.min() + tol)[0])
+    if which == "max":
+        return int(np.flatnonzero(v >= v.max() - tol)[0])
+    raise ValueError(f"which must be 'min' or 'max', got {which!r}")
+
+
 def neutral_tolerance(A: np.ndarray) -> np.ndarray | float:
     """Growth rates below this are numerically zero: 10 sqrt(eps) times the spectral radius."""
     out = neutral_tolerance_of(eigenvalues(A))

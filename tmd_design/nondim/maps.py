@@ -18,7 +18,7 @@ import numpy as np
 
 from ..models import state_matrix
 from ..progress import RunOptions, progress
-from ..stability import abscissa_and_tolerance
+from ..stability import abscissa_and_tolerance, first_extreme, neutral_tolerance_of
 from ..studies.critical import critical_values
 from .pi_groups import (
     pi_groups,
@@ -155,15 +155,18 @@ def design_map(
     mr = np.linspace(*mass_ratio_range, n)
     zeta = np.linspace(*damping_ratio_range, n)
     sigma = np.empty((n, n))
+    tol = 0.0
     for i, z in enumerate(progress(zeta, "TMD design map", options)):
         A = np.stack([
             host.with_tmds([host.scales.tmd("tmd", dof, m, tuning_ratio, z)]).state_matrix() for m in mr
         ])
-        sigma[i] = np.linalg.eigvals(A).real.max(axis=-1)
+        ev = np.linalg.eigvals(A)
+        sigma[i] = ev.real.max(axis=-1)
+        tol = max(tol, float(neutral_tolerance_of(ev).max()))
     marks = [MarkedPoint(f"{t.name} (problem)", t.mass_ratio, t.damping_ratio)
              for t in problem.tmds if t.dof == dof]
     g = pi_groups(host)
-    i, j = np.unravel_index(np.argmin(sigma), sigma.shape)
+    i, j = np.unravel_index(first_extreme(sigma, tol, "min"), sigma.shape)
     return DesignMap(
         tuning_ratio=float(tuning_ratio),
         tuning_ratio_w2=float(tuning_ratio / g.frequency_scale),

@@ -14,6 +14,8 @@ from collections.abc import Callable
 import numpy as np
 from scipy.optimize import brentq
 
+from ..stability import first_extreme
+
 
 def unstable_flags(sigma: np.ndarray, tol: float) -> np.ndarray:
     return np.asarray(sigma) > tol
@@ -65,7 +67,8 @@ def coalescence(grid: np.ndarray, frequency_gap: np.ndarray, gap_of: Callable[[f
 
     A threshold, not an exact coalescence: with damping, or on hosts with many modes, two
     frequencies can stay close without ever meeting, so ``merge``/``split`` are where the smallest
-    gap crosses ``gap_tol``, and the closest approach (always returned) says how close they came.
+    gap crosses ``gap_tol``, and the closest approach (always returned) says how close they came:
+    the first grid point whose gap is within ``gap_tol`` of the smallest.
     """
     merged = np.asarray(frequency_gap) < gap_tol
     merge, split = [], []
@@ -75,7 +78,9 @@ def coalescence(grid: np.ndarray, frequency_gap: np.ndarray, gap_of: Callable[[f
         g = lambda x: gap_of(x) - gap_tol  # noqa: E731
         x = float(brentq(g, grid[i], grid[i + 1], xtol=1e-13 * max(abs(grid[i]), abs(grid[i + 1]), 1e-300)))
         (merge if merged[i + 1] else split).append(x)
-    k = int(np.argmin(frequency_gap))
+    # the first point within gap_tol of the closest gap: over a flutter interval the gap is zero up
+    # to rounding, and a plain argmin would report where the rounding happened to be smallest
+    k = first_extreme(frequency_gap, gap_tol, "min")
     return {
         "merge": merge,
         "split": split,

@@ -10,7 +10,7 @@ import numpy as np
 
 from ..parameters import ParameterSpace
 from ..progress import RunOptions, progress
-from ..stability import abscissa_and_tolerance
+from ..stability import abscissa_and_tolerance, first_extreme
 
 CHUNK = 20000
 
@@ -54,9 +54,10 @@ class MapResult:
         return draw_map(self, ax)
 
     def extreme(self, which: str) -> tuple[float, float, float]:
-        """(growth rate [1/s], x, y) of the ``"min"`` or ``"max"`` spectral abscissa of the grid."""
+        """(growth rate [1/s], x, y) of the ``"min"`` or ``"max"`` spectral abscissa of the grid; of
+        points within the numerical-zero ``tolerance`` of it, the first in grid order."""
         S = self.spectral_abscissa
-        k = np.unravel_index(np.argmin(S) if which == "min" else np.argmax(S), S.shape)
+        k = np.unravel_index(first_extreme(S, self.tolerance, which), S.shape)
         return float(S[k]), float(self.x[k[1]]), float(self.y[k[0]])
 
 
