@@ -98,9 +98,32 @@ def versions() -> dict[str, str | None]:
     return out
 
 
+def speed_probe(repeats: int = 5) -> dict[str, float]:
+    """This machine's speed now, on two fixed kernels (medians of ``repeats``): LAPACK eigenvalues
+    of 40 seeded random 130 x 130 matrices on one BLAS thread (the designer's 64-DOF check) [ms per
+    matrix], and a pure-Python loop of 10^6 additions [ms]. The VM's speed drifts by up to 2x within
+    a day (shared, with steal time): a benchmark that records the probe at its start and end can be
+    compared with another run by the probe's ratio, and shows whether the machine moved under it."""
+    from threadpoolctl import threadpool_limits
+
+    A = np.random.default_rng(0).standard_normal((40, 130, 130))
+    lapack, loop = [], []
+    with threadpool_limits(1, user_api="blas"):
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            np.linalg.eigvals(A)
+            lapack.append((time.perf_counter() - t0) / len(A) * 1e3)
+            t0 = time.perf_counter()
+            total = 0
+            for i in range(10**6):
+                total += i
+            loop.append((time.perf_counter() - t0) * 1e3)
+    return {"lapack_eigvals_130_ms": float(np.median(lapack)), "python_loop_1e6_ms": float(np.median(loop))}
+
+
 def machine() -> dict[str, Any]:
     return {"platform": platform.platform(), "cpu": cpu_model(), "cores": os.cpu_count(), "memory_gib": memory_gib(),
-            "load_average": [round(x, 2) for x in os.getloadavg()], "blas": blas_info()}
+            "load_average": [round(x, 2) for x in os.getloadavg()], "blas": blas_info(), "speed_probe": speed_probe()}
 
 
 def write_json(path: pathlib.Path, data: dict) -> None:

@@ -36,7 +36,7 @@ from typing import Any
 
 import numpy as np
 
-from _common import HERE, machine, versions, write_json
+from _common import HERE, machine, speed_probe, versions, write_json
 
 CONTENDERS = ("designer", "slsqp_centre", "slsqp_best_of_3", "pygranso", "differential_evolution")
 
@@ -278,6 +278,7 @@ def main() -> None:
                                None if a.contenders_3 is None else set(a.contenders_3)),
             "crossover": crossover(a.crossover, a.repeats, a.timeout)}
     data["wall_s"] = time.perf_counter() - t0
+    data["speed_probe_end"] = speed_probe()
     write_json(__import__("pathlib").Path(a.out), data)
 
 

@@ -16,7 +16,7 @@ import subprocess
 import sys
 import tempfile
 
-from _common import HERE, ROOT, machine, spread, versions, write_json
+from _common import HERE, ROOT, machine, speed_probe, spread, versions, write_json
 
 WRAPPER = r"""
 import json, resource, subprocess, sys, time
@@ -60,8 +60,9 @@ def main() -> None:
     ap.add_argument("--fast-s", type=float, default=20.0)
     ap.add_argument("--out", default=str(HERE / "results_end_to_end.json"))
     args = ap.parse_args()
+    start = machine()
     out = run(args.quick, args.fast_s)
-    out["machine"], out["versions"] = machine(), versions()
+    out["machine"], out["versions"], out["speed_probe_end"] = start, versions(), speed_probe()
     write_json(pathlib.Path(args.out), out)
 
 

@@ -261,6 +261,18 @@ def sec_scaling(d: dict) -> tuple[str, list[str]]:
     return "\n\n".join(parts), head
 
 
+def probe_note(d: dict) -> str:
+    """The machine-speed probe (``_common.speed_probe``) at a benchmark's start and end, as a sentence."""
+    start, end = (d.get("machine") or {}).get("speed_probe"), d.get("speed_probe_end")
+    if not start:
+        return ""
+    text = (f" Machine speed probe (LAPACK eigenvalues of a 130 x 130 matrix, one thread; a 10^6-step Python "
+            f"loop): {start['lapack_eigvals_130_ms']:.2f} ms and {start['python_loop_1e6_ms']:.0f} ms at the start")
+    if end:
+        text += f", {end['lapack_eigvals_130_ms']:.2f} ms and {end['python_loop_1e6_ms']:.0f} ms at the end"
+    return text + "; compare runs by these, not by the clock alone."
+
+
 def sec_end_to_end(d: dict) -> tuple[str, list[str]]:
     body = [[r["problem"], t_spread(r["timing"]), f(r["peak_rss_mib"], ".0f"), ",".join(map(str, r["returncodes"]))]
             for r in d["rows"]]
@@ -269,7 +281,8 @@ def sec_end_to_end(d: dict) -> tuple[str, list[str]]:
     head = [f"end to end: slowest shipped problem {slow['problem']} {slow['wall_s']:.1f} s; largest peak RSS "
             f"{big['peak_rss_mib']:.0f} MiB ({big['problem']})"]
     return ("`python -m tmd_design FILE --out TMP --quiet`, wall time [s] median [min, max] (problems under "
-            f"{d.get('fast_s', 20):g} s repeated 3 times), peak RSS of the run. " + d.get("note", "") + "\n\n"
+            f"{d.get('fast_s', 20):g} s repeated 3 times), peak RSS of the run. " + d.get("note", "") + probe_note(d)
+            + "\n\n"
             + table(["problem", "wall [s]", "peak RSS [MiB]", "exit"], body)), head
 
 
@@ -337,7 +350,7 @@ def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
            "answer: SLSQP plus the same dense verification). \"not run\": that contender was left out of this run "
            "(`--contenders`)."
            + (f" Note: {d['setup']['rerun_3_tmd_rows']}." if d["setup"].get("rerun_3_tmd_rows") else "")
-           + "\n\n" + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
+           + probe_note(d) + "\n\n" + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
     cx = d.get("crossover") or []
     if cx:
         txt += ("\n\nCrossover of the designer's two NLP formulations (one TMD; `factor_max_dof` is the largest "
@@ -509,7 +522,8 @@ def render(results: dict, meta: dict) -> str:
                                      ["memory [GiB]", m["memory_gib"]], ["load average at start", m["load_average"]],
                                      ["BLAS", json.dumps(m["blas"].get("numpy_blas"))],
                                      ["BLAS threads", json.dumps(m["blas"].get("threadpools"))],
-                                     ["OPENBLAS_CORETYPE", m["blas"].get("OPENBLAS_CORETYPE")]]
+                                     ["OPENBLAS_CORETYPE", m["blas"].get("OPENBLAS_CORETYPE")],
+                                     ["speed probe at start [ms]", json.dumps(m.get("speed_probe"))]]
                  + [[k, val] for k, val in v.items()]), ""]
     heads, sections = [], []
     for name, (title, fn) in SECTIONS.items():
