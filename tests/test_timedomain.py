@@ -276,3 +276,25 @@ def test_renderer_writes_its_figures(robustness, tmp_path):
     run = robustness.run("progressive", "no_tmd")
     json.dumps(render.summary(run), allow_nan=False)
     assert render.draw_response(run).axes and render.draw_comparison(robustness, "progressive").axes
+
+
+def test_a_decay_below_the_integrators_tolerance_does_not_bias_the_fitted_growth_rate():
+    # One damped mode, sigma = -zeta omega = -6.28 1/s (closed form), integrated for 10 s: the
+    # response falls below CVODES's absolute tolerance (1e-12 of the start) after about 4.4 s and
+    # levels off there. Fitted through every peak the line is pulled towards zero; through the
+    # resolved peaks it is the closed-form rate (1e-4 relative: parabolic peak refinement).
+    from tmd_design.timedomain.integrate import integrate_second_order
+    from tmd_design.timedomain.result import resolution
+
+    w, zeta = 2 * np.pi * 10.0, 0.1
+    sigma = -zeta * w
+    tr = integrate_second_order("decay", ("q",), lambda q, v, t: -2 * zeta * w * v - w**2 * q,
+                                np.array([1e-3]), np.array([0.0]), 10.0, w)
+    assert tr.absolute_tolerance_m == pytest.approx(1e-15)
+    run = analyse("decay", "none", tr, np.array([0.0]), np.array([sigma]))
+    assert run.envelope.resolution == resolution(tr) > tr.absolute_tolerance_m
+    assert run.envelope.growth_rate_per_s == pytest.approx(sigma, rel=1e-4)
+    unresolved = envelope(tr.t_s, np.abs(tr.q[:, 0])).growth_rate_per_s
+    assert unresolved > 0.8 * sigma  # every peak: at least 20 % too slow a decay
+    late = run.envelope.window_start_s >= 5.0
+    assert np.all(np.isnan(run.envelope.window_growth_rate_per_s[late]))  # below resolution: no fit

@@ -24,7 +24,8 @@ class Envelope:
 
     ``window_growth_rate_per_s`` is the least-squares slope of log(peak) in each window
     [``window_start_s``, ``window_end_s``); NaN where a window holds fewer than 3 peaks;
-    ``growth_rate_per_s`` the slope through all peaks.
+    ``growth_rate_per_s`` the slope through all peaks. Peaks below ``resolution`` (the smallest
+    amplitude the integration resolves) are kept but enter no fit.
     """
 
     peak_t_s: np.ndarray
@@ -34,6 +35,7 @@ class Envelope:
     window_growth_rate_per_s: np.ndarray
     growth_rate_per_s: float
     amplitude0: float
+    resolution: float = 0.0
 
     def at(self, times: np.ndarray | float) -> np.ndarray | float:
         """Envelope value at ``times`` (log-linear interpolation between peaks)."""
@@ -81,7 +83,8 @@ def fit_growth_rate(times: np.ndarray, values: np.ndarray) -> float:
 
 
 def envelope(
-    t: np.ndarray, a: np.ndarray, window_s: float | None = None, n_windows: int = 8, amplitude0: float | None = None
+    t: np.ndarray, a: np.ndarray, window_s: float | None = None, n_windows: int = 8, amplitude0: float | None = None,
+    resolution: float = 0.0,
 ) -> Envelope:
     """Peak envelope of the signal ``a(t)`` (e.g. |q_j|) with growth rates fitted in consecutive windows.
 
@@ -91,24 +94,32 @@ def envelope(
         Reference for :attr:`Envelope.final_ratio`; default ``a[0]``.
     window_s
         Window length [s]; default the sampled span divided by ``n_windows``.
+    resolution
+        Peaks below this amplitude enter no fit: a decaying response that reaches the integrator's
+        absolute tolerance levels off there, and a line through those peaks reports a decay rate
+        set by the tolerance (measured on the shipped brake-moan design: -5.8 1/s through every
+        peak over 4 s, -13.4 1/s through the peaks above 1e4 times the tolerance).
     """
     t = np.asarray(t, dtype=float)
     a = np.asarray(a, dtype=float)
     tp, ap = peaks(t, a)
+    fit = ap >= resolution
     span = float(t[-1] - t[0]) if t.size > 1 else 0.0
     w = window_s if window_s is not None else (span / n_windows if span > 0 else 1.0)
     n_win = max(1, int(math.ceil(span / w - 1e-9))) if span > 0 else 1
     starts = t[0] + w * np.arange(n_win)
     ends = np.minimum(starts + w, t[-1] + 1e-12 * max(1.0, span))
-    rates = np.array([fit_growth_rate(tp[(tp >= s) & (tp < e)], ap[(tp >= s) & (tp < e)]) for s, e in zip(starts, ends)])
+    rates = np.array([fit_growth_rate(tp[fit & (tp >= s) & (tp < e)], ap[fit & (tp >= s) & (tp < e)])
+                      for s, e in zip(starts, ends)])
     return Envelope(
         peak_t_s=tp,
         peak_amplitude=ap,
         window_start_s=starts,
         window_end_s=ends,
         window_growth_rate_per_s=rates,
-        growth_rate_per_s=fit_growth_rate(tp, ap),
+        growth_rate_per_s=fit_growth_rate(tp[fit], ap[fit]),
         amplitude0=float(amplitude0 if amplitude0 is not None else (a[0] if a.size else math.nan)),
+        resolution=float(resolution),
     )
 
 

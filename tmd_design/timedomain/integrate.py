@@ -94,6 +94,9 @@ class Trajectory:
     wall_time_s: float
     method: str
     extra: Mapping[str, np.ndarray] = field(default_factory=dict)
+    # CVODES's absolute tolerance on the scaled state [m] (0 for fixed-step RK): below a few
+    # thousand times this the sampled response is integration error, not dynamics
+    absolute_tolerance_m: float = 0.0
 
     @property
     def amplitude0(self) -> float:
@@ -276,6 +279,8 @@ class _Run:
             wall_time_s=time.perf_counter() - self.t_start,
             method=self.options.method,
             extra=extra,
+            absolute_tolerance_m=(0.0 if self.options.method == "rk"
+                                  else float(self.options.atol_relative * np.linalg.norm(zs[0]))),
         )
 
 

@@ -83,6 +83,20 @@ class RunResult:
         return self.trajectory.amplitude / self.trajectory.amplitude0
 
 
+# Peaks fitted only above this many times the integrator's absolute tolerance (or the rounding
+# floor of a fixed-step run). Measured on the shipped brake-moan design (progressive drift): its
+# decaying response levels off at 6-16 times the tolerance after about 2.3 s; through every peak
+# the fitted growth of x is -5.78 1/s, through the peaks above 1e2 to 1e6 times the tolerance
+# -13.39 to -13.33 1/s.
+RESOLVED_TOLERANCES = 1e4
+
+
+def resolution(trajectory: Trajectory) -> float:
+    """Smallest displacement amplitude [m] of ``trajectory`` that growth-rate fits trust."""
+    a0 = trajectory.amplitude0 if np.isfinite(trajectory.amplitude0) else 0.0
+    return RESOLVED_TOLERANCES * max(trajectory.absolute_tolerance_m, np.finfo(float).eps * a0)
+
+
 def analyse(
     scenario: str,
     design: str,
@@ -94,8 +108,10 @@ def analyse(
     anchor_distance_m: float | None = None,
 ) -> RunResult:
     """Envelope analysis of a trajectory (dominant DOF by peak displacement)."""
+    floor = resolution(trajectory)
     envs = {
-        d: envelope(trajectory.t_s, np.abs(trajectory.q[:, i]), window_s, amplitude0=trajectory.amplitude0)
+        d: envelope(trajectory.t_s, np.abs(trajectory.q[:, i]), window_s, amplitude0=trajectory.amplitude0,
+                    resolution=floor)
         for i, d in enumerate(trajectory.dof_names)
     }
     dom = max(envs, key=lambda d: float(np.max(np.abs(trajectory.dof(d)))))
