@@ -69,8 +69,8 @@ def test_every_format_reads_the_same_matrix(tmp_path, small, fmt):
     elif fmt == "csv":
         np.savetxt(f, K, delimiter=",")
     else:
-        pytest.importorskip("pyNastran")
-        from pyNastran.op4.op4 import OP4
+        # the OP4 module, not just the package: installed --no-deps, it also needs cpylog
+        OP4 = pytest.importorskip("pyNastran.op4.op4").OP4
 
         OP4().write_op4(str(f), {"KAA": (2, K)}, is_binary=False)
     got = read_matrix(f)
@@ -91,6 +91,16 @@ def test_malformed_matrix_files_give_a_clear_error(tmp_path, content, expect):
     f.write_text(content)
     with pytest.raises(MatrixFileError, match=expect):
         read_matrix(f, "abaqus" if content[0].isdigit() else "auto")
+
+
+def test_an_op4_file_without_its_reader_says_what_to_install(tmp_path, monkeypatch):
+    # pyNastran installed --no-deps lacks cpylog: the import of its OP4 module fails, and the error
+    # names both packages and the failed import instead of claiming pyNastran is missing.
+    monkeypatch.setitem(sys.modules, "pyNastran.op4.op4", None)  # import fails as if cpylog were absent
+    f = tmp_path / "K.op4"
+    f.write_text("placeholder")
+    with pytest.raises(MatrixFileError, match=r"K\.op4: reading Nastran OP4 needs pyNastran and cpylog .*import failed"):
+        read_matrix(f, "op4")
 
 
 def _problem(tmp_path: Path, small: FEModel, extra: str = "", **override) -> Path:

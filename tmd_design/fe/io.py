@@ -9,7 +9,7 @@ Formats (``format: auto`` picks by content, then suffix):
   from the file (the YAML can name a node and a direction). Abaqus writes a symmetric matrix as one
   triangle: if no entry lies on the other side of the diagonal, the triangle is mirrored;
 * Nastran OP4 (``.op4``, ASCII or binary) through pyNastran, when it is installed (pyNastran 1.4
-  pins numpy < 2, so it is not a dependency; ``pip install --no-deps pyNastran`` works);
+  pins numpy < 2, so it is not a dependency; ``pip install --no-deps pyNastran cpylog`` works);
 * dense ``.npy`` and ``.csv`` (small models).
 
 Errors name the file and the line but never echo its content.
@@ -111,8 +111,9 @@ def _csv(path: Path):
 def _op4(path: Path):
     try:
         from pyNastran.op4.op4 import read_op4
-    except ImportError:
-        raise MatrixFileError(f"{path}: reading Nastran OP4 needs pyNastran (pip install --no-deps pyNastran)") from None
+    except ImportError as exc:  # pyNastran itself, or cpylog, which --no-deps leaves out
+        raise MatrixFileError(f"{path}: reading Nastran OP4 needs pyNastran and cpylog (pip install --no-deps "
+                              f"pyNastran cpylog); the import failed: {exc}") from None
     mats = read_op4(str(path))
     if len(mats) != 1:
         raise MatrixFileError(f"{path}: holds {len(mats)} matrices ({', '.join(mats)}); export one per file")
