@@ -298,3 +298,22 @@ def test_a_decay_below_the_integrators_tolerance_does_not_bias_the_fitted_growth
     assert unresolved > 0.8 * sigma  # every peak: at least 20 % too slow a decay
     late = run.envelope.window_start_s >= 5.0
     assert np.all(np.isnan(run.envelope.window_growth_rate_per_s[late]))  # below resolution: no fit
+
+
+def test_the_time_series_of_the_shipped_design_decays_at_its_floquet_rate():
+    # Independent checks of one verdict: under the periodic drift r = 1 + 0.3 sin(2 pi t) the shipped
+    # min-max design (results/brake_moan_260hz, rounded) has Floquet exponent -13.48 1/s (CVODES
+    # monodromy); its 4 s time series, fitted through the resolved peaks, decays at the same rate
+    # to 5 % (the fit also carries the start transient). Through every peak it read -5.1 to -5.7 1/s.
+    from tmd_design.core import TMD, Design
+    from tmd_design.progress import RunOptions
+    from tmd_design.seed_study.hosts import shipped_model
+    from tmd_design.timedomain import drift_scenarios_study
+
+    tmd = TMD("tmd1", "y", 0.15, 265346.8, 6.1186, 1.0, 260.0)
+    study = drift_scenarios_study(shipped_model("brake_moan_260hz"), [Design("min_max_growth", (tmd,))],
+                                  "ky_drift", RunOptions(quiet=True))
+    exponent = study.floquet_of("min_max_growth").exponent_per_s
+    run = next(r for r in study.runs if r.scenario == "constant_sinusoidal")
+    assert exponent == pytest.approx(-13.48, abs=0.01)
+    assert run.envelope.growth_rate_per_s == pytest.approx(exponent, rel=0.05)
