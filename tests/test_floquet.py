@@ -117,6 +117,27 @@ def test_strongly_decaying_monodromy_keeps_its_accuracy():
     assert r.exponent_per_s == pytest.approx(exact, rel=1e-6)
 
 
+def test_multipliers_below_the_monodromy_resolution_are_not_reported():
+    # The seed case (exponent 0.138 1/s, ||Phi|| ~ 1): all four multipliers are resolved and equal
+    # scipy's (DOP853, rtol 1e-12) to 1e-6. The shipped brake-moan host without a TMD grows by
+    # e^35.5 in one period of r = 1 + 0.3 sin(2 pi t) (Floquet exponent 35.5 1/s): its subdominant
+    # pair is rounding of the dominant one (it read 5.3 on one CPU and 12.2 on another, below the
+    # resolution of 9e8), so the summary leaves it out and states the resolution instead.
+    from tmd_design.seed_study.hosts import shipped_model
+
+    seed = floquet(friction_oscillator(), "ky_N_per_m", 25.0, 5.0, 1.0, kind="absolute", values={"mu": 0.5})
+    ref = np.sort(np.abs(np.linalg.eigvals(_seed_monodromy_scipy())))
+    assert seed.multiplier_resolution < 1e-6 and seed.resolved_multipliers.size == 4
+    np.testing.assert_allclose(np.sort(np.abs(seed.resolved_multipliers)), ref, rtol=1e-6)
+
+    moan = floquet(shipped_model("brake_moan_260hz"), "ky_drift", 1.0, 0.3, 1.0, rtol=1e-9)
+    s = render.point_summary(moan)
+    assert moan.exponent_per_s == pytest.approx(35.5, abs=0.1)
+    assert len(s["multipliers_abs"]) == moan.resolved_multipliers.size < moan.multipliers.size
+    assert min(s["multipliers_abs"]) > s["multiplier_resolution_abs"] > 1e8
+    assert s["multipliers_abs"][0] == pytest.approx(np.exp(moan.exponent_per_s), rel=1e-9)
+
+
 def test_ky_drift_resolves_to_the_factor_on_ky():
     """The drift name ky_drift is the factor on the model's drift target (core.Drift), here k_y."""
     m = friction_oscillator({"mu": 0.5})

@@ -34,10 +34,19 @@ class FloquetResult:
     frozen_mean_per_s: float
     frozen_unstable_fraction: float
     neutral_tolerance_per_s: float = 0.0
+    # absolute accuracy of the multipliers (see FloquetSolver.solve): smaller ones are not resolved
+    multiplier_resolution: float = 0.0
 
     @property
     def parameter(self) -> str:
         return self.drift.parameter
+
+    @property
+    def resolved_multipliers(self) -> np.ndarray:
+        """The multipliers larger in magnitude than :attr:`multiplier_resolution`: the others are
+        rounding of the dominant ones (a monodromy growing like e^100 per period resolves nothing
+        below about 1e33)."""
+        return self.multipliers[np.abs(self.multipliers) > self.multiplier_resolution]
 
     @property
     def period_s(self) -> float:

@@ -151,8 +151,14 @@ class FloquetSolver:
         if not frequency_hz > 0:
             raise ValueError(f"frequency_hz must be > 0, got {frequency_hz}")
         sig, tol = self.frozen(r0, amplitude)
-        rho = np.linalg.eigvals(self.monodromy(r0, amplitude, frequency_hz, _segments(sig, frequency_hz)))
+        segments = _segments(sig, frequency_hz)
+        Phi = self.monodromy(r0, amplitude, frequency_hz, segments)
+        rho = np.linalg.eigvals(Phi)
         exponent = _exponent(rho, frequency_hz)
+        # Each segment is accurate to rtol relative to its own norm, so the product carries an
+        # error of about segments x rtol x ||Phi|| (LAPACK adds n eps ||Phi||): a multiplier
+        # smaller than that is rounding of the dominant ones, not a property of the system.
+        resolution = float(np.linalg.norm(Phi, 2)) * max(segments * self.rtol, Phi.shape[0] * np.finfo(float).eps)
         return FloquetResult(
             drift=self.drift,
             r0=float(r0),
@@ -164,6 +170,7 @@ class FloquetSolver:
             frozen_mean_per_s=float(sig.mean()),
             frozen_unstable_fraction=float(np.mean(sig > tol)),
             neutral_tolerance_per_s=self.neutral_tolerance(frequency_hz),
+            multiplier_resolution=resolution,
         )
 
 

@@ -26,7 +26,9 @@ def point_summary(r) -> dict:
         "frequency_hz": float(r.frequency_hz),
         "period_s": float(r.period_s),
         "floquet_exponent_per_s": float(r.exponent_per_s),
-        "multipliers_abs": [float(x) for x in np.sort(np.abs(r.multipliers))[::-1]],
+        # only the resolved ones (the others are rounding of the dominant ones), and the resolution
+        "multipliers_abs": [float(x) for x in np.sort(np.abs(r.resolved_multipliers))[::-1]],
+        "multiplier_resolution_abs": float(r.multiplier_resolution),
         "frozen_max_growth_rate_per_s": float(r.frozen_max_per_s),
         "frozen_mean_growth_rate_per_s": float(r.frozen_mean_per_s),
         "frozen_unstable_fraction": float(r.frozen_unstable_fraction),
