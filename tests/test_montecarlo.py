@@ -328,3 +328,21 @@ def test_results_pickle_and_the_stage_renders(edge_spaces, tmp_path):
     assert render.draw_histograms(r, ax) is fig
     fig2, axes = figure(1, 2)
     assert render.draw_influence(r, axes) is fig2
+
+
+def test_growth_rates_equal_up_to_rounding_rank_as_ties():
+    # Half the samples share one growth rate up to rounding noise (a plateau, 1e-13 here), the rest
+    # rise with x. Ranked raw, the noise on the plateau adds a random component to rho; on the
+    # tolerance grid the plateau ties, and rho is that of the exact plateau (no noise at all).
+    from tmd_design.montecarlo.statistics import influence
+
+    rng = np.random.default_rng(7)
+    x = rng.uniform(0.0, 1.0, 4000)
+    exact = np.where(x < 0.5, -13.3957510750, -13.0 + 10 * x)
+    noisy = exact + np.where(x < 0.5, 1e-13 * rng.standard_normal(x.size), 0.0)
+    unstable = exact > 0
+    tied = influence(x[:, None], ["x"], noisy, unstable, resolution=1e-6)[0].spearman_rho
+    raw = influence(x[:, None], ["x"], noisy, unstable)[0].spearman_rho
+    ref = influence(x[:, None], ["x"], exact, unstable)[0].spearman_rho
+    assert tied == pytest.approx(ref, abs=1e-12)
+    assert abs(raw - ref) > 1e-3  # the noise ranks: the plateau's order is random

@@ -88,7 +88,8 @@ def _outcome(name: str, space: ParameterSpace, overrides: Mapping[str, float], s
         s0 = float(spectral_abscissa(A))
         s0 = 0.0 if abs(s0) <= neutral_tolerance(A) else s0
     names = [samples.names[j] for j in use]
-    infl = influence(samples.values[valid][:, use], names, sigma[valid], unstable[valid]) if n_valid else ()
+    infl = (influence(samples.values[valid][:, use], names, sigma[valid], unstable[valid], float(tol[valid].max()))
+            if n_valid else ())
     return DesignOutcome(name, dict(overrides), tuple(names), sigma, unstable, valid, p,
                          proportion_interval(k, n_valid, spec.confidence, spec.interval), s0, infl,
                          distribution_summary(sigma[valid]), time.perf_counter() - t0)

@@ -44,7 +44,8 @@ class Influence:
     """How one scattered parameter drives instability.
 
     ``spearman_rho``: rank correlation of the parameter with the spectral abscissa (numerically
-    zero growth rates counted as 0). ``p_unstable_bottom_quartile`` / ``_top_quartile``: P(unstable)
+    zero growth rates counted as 0; growth rates equal to within the numerical tolerance rank as
+    ties). ``p_unstable_bottom_quartile`` / ``_top_quartile``: P(unstable)
     among the samples in the parameter's lowest / highest quarter.
     """
 
@@ -58,8 +59,17 @@ class Influence:
         return self.p_unstable_top_quartile - self.p_unstable_bottom_quartile
 
 
-def influence(X: np.ndarray, names: Sequence[str], sigma: np.ndarray, unstable: np.ndarray) -> tuple[Influence, ...]:
-    """Influence of each column of X, sorted by decreasing |Spearman rho| (undefined rho last)."""
+def influence(X: np.ndarray, names: Sequence[str], sigma: np.ndarray, unstable: np.ndarray,
+              resolution: float = 0.0) -> tuple[Influence, ...]:
+    """Influence of each column of X, sorted by decreasing |Spearman rho| (undefined rho last).
+
+    ``resolution`` [1/s]: growth rates are ranked on this grid, so that samples equal up to
+    rounding tie. Stable samples often share one growth rate (modes that do not interact keep
+    their own damping): half of the seed TMD variant's no-TMD samples sit at -13.3957510750 1/s
+    to 1e-13, and ranking their rounding moved rho from 0.66 to 0.70 between two CPUs.
+    """
+    if resolution > 0:
+        sigma = np.round(np.asarray(sigma) / resolution)
     out = []
     for j, name in enumerate(names):
         x = X[:, j]
