@@ -31,7 +31,7 @@ from ..progress import RunOptions, progress, status
 from ..spec.design import DesignSpec
 from .formulation import NLPSolution
 from .refine import refine_points
-from .scenarios import point_scenarios
+from .scenarios import ScenarioSet, point_scenarios
 from .setup import Setup
 from .space import DesignSpace
 from .verify import Verification, check_points
@@ -95,6 +95,12 @@ def converged(v: Verification, spec: DesignSpec) -> bool:
     return v.gap <= tol
 
 
+def _growth_on(s: Setup, sol: NLPSolution, scen: ScenarioSet, clock: "Clock") -> np.ndarray:
+    """LAPACK growth of ``sol`` on ``scen``: the solve's own where it checked that set, else computed."""
+    g = sol.scenario_growth
+    return g if g is not None and len(g) == len(scen) else clock.lapack(s.ev.growth, sol.x, scen)[0]
+
+
 @dataclass
 class Clock:
     """Time accumulated by one run, per part [s] (local to the run, never shared)."""
@@ -119,10 +125,7 @@ class _Candidate:
 
     def __init__(self, s: Setup, sol: NLPSolution, clock: Clock) -> None:
         self.s, self.sol, self.clock = s, sol, clock
-        g = sol.scenario_growth
-        if g is None or len(g) != len(s.scenarios):
-            g = clock.lapack(s.ev.growth, sol.x, s.scenarios)[0]
-        self.scenario_growth = g
+        self.scenario_growth = _growth_on(s, sol, s.scenarios, clock)
         self.scenario_worst = float(self.scenario_growth.max())
         self._v: Verification | None = None
 
@@ -230,7 +233,7 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
             # grid) before the full check: the gap an exchange round needs is usually found there.
             # The full check after a screening of the same design reuses the screened points.
             if screened or capped:
-                v = clock.lapack(s.verify, sol.x, scen, g_scen, v if v.grid_index is not None else None)
+                v = clock.lapack(s.verify, sol.x, scen, g_scen, v)
             else:
                 v = clock.lapack(s.screen, sol.x, scen, g_scen)
             screened = True
@@ -247,8 +250,7 @@ def optimise(s: Setup, objective: str, x_starts: np.ndarray, options: RunOptions
         rounds += 1
         sol = s.problem.solve(scen, objective, sol.x, margin_per_s=margin, warm=sol)
         clock.ipopt += sol.time_s
-        g = sol.scenario_growth
-        g_scen = g if g is not None and len(g) == len(scen) else clock.lapack(s.ev.growth, sol.x, scen)[0]
+        g_scen = _growth_on(s, sol, scen, clock)
         # The worst case usually moves to a neighbour of the last one: probe the last check's worst
         # points first; a gap there already justifies the next exchange, else (loop top) check in full.
         top = np.argsort(v.dense_growth)[-PROBE_POINTS_EXCHANGE:]

@@ -44,8 +44,8 @@ class FloquetResult:
     @property
     def resolved_multipliers(self) -> np.ndarray:
         """The multipliers larger in magnitude than :attr:`multiplier_resolution`: the others are
-        rounding of the dominant ones (a monodromy growing like e^100 per period resolves nothing
-        below about 1e33)."""
+        rounding of the dominant ones (the shipped brake-moan host without a TMD grows by e^35.5
+        per period of r = 1 + 0.3 sin(2 pi t) and resolves nothing below 9e8)."""
         return self.multipliers[np.abs(self.multipliers) > self.multiplier_resolution]
 
     @property

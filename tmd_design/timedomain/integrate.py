@@ -94,8 +94,8 @@ class Trajectory:
     wall_time_s: float
     method: str
     extra: Mapping[str, np.ndarray] = field(default_factory=dict)
-    # CVODES's absolute tolerance on the scaled state [m] (0 for fixed-step RK): below a few
-    # thousand times this the sampled response is integration error, not dynamics
+    # CVODES's absolute tolerance on the scaled state [m] (0 for fixed-step RK): a decaying response
+    # levels off near it (growth-rate fits stop above it, see timedomain.result.resolution)
     absolute_tolerance_m: float = 0.0
 
     @property
