@@ -144,6 +144,54 @@ def test_a_large_step_or_a_coalescence_falls_back_to_lapack_and_stays_exact():
     np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=2e-8 * w0)
 
 
+def test_a_trackers_subset_follows_its_scenarios_as_the_whole_tracker_would():
+    # The active set's next round takes its scenarios' roots from the tracker that checked every
+    # scenario. Reference: LAPACK's band on those scenarios (1e-11 x omega_ref) along a design path;
+    # the subset never re-seeds by LAPACK, and the whole tracker stays where it was.
+    _, _, s = chain_setup(1)
+    size, w = s.problem.band_size, s.space.omega_ref_rad_per_s
+    path = _walk(s)
+    whole = BandTracker(s.ev, s.scenarios, size, 2e-3)
+    whole.band(path[0])
+    rows = np.array([1, 4, 6, 20])
+    part = whole.subset(rows)
+    for x in path[1:]:
+        got, ref = part.band(x), band(s.ev, x, s.scenarios.subset(rows), size)
+        np.testing.assert_allclose(got.eigenvalues, ref.eigenvalues, rtol=0, atol=1e-11 * w)
+    assert part.lapack_scenarios == 0
+    np.testing.assert_array_equal(whole.x, path[0])
+
+
+def test_tracked_intermediate_checks_save_lapack_passes_and_keep_the_answer(monkeypatch):
+    # A first subset of 8 scenarios grows over the rounds. Checking the rounds in between by the
+    # tracker instead of LAPACK must not change the answer (worst case to 1e-7 1/s, design to 1e-5
+    # of the box: the rounds' seeds differ by rounding), the eigenvalues returned must still be
+    # LAPACK's at the answer, and fewer scenarios go through LAPACK.
+    _, _, s = chain_setup(1)
+    monkeypatch.setattr(band_module, "ACTIVE_MAX_FIRST", 1)
+    evaluator = type(s.ev)
+    spectra, passes = evaluator.spectra, []
+
+    def counted(self, x, scen):
+        passes.append(len(scen))
+        return spectra(self, x, scen)
+
+    monkeypatch.setattr(evaluator, "spectra", counted)
+    out = {}
+    for name, threshold in (("lapack", 10**9), ("tracked", 0)):
+        monkeypatch.setattr(band_module, "FOLLOW_MIN_STATE_SIZE", threshold)
+        passes.clear()
+        sol, lam = s.problem._solve_active(s.scenarios, "min_max_growth", s.space.center(), 0.0, None)
+        out[name] = sol, lam, sum(passes)
+    (a, _, lapack_a), (b, lam_b, lapack_b) = out["lapack"], out["tracked"]
+    assert lapack_a > 2 * len(s.scenarios), "one round only: the test does not exercise the checks"
+    assert lapack_b < lapack_a
+    np.testing.assert_array_equal(lam_b, spectra(s.ev, b.x, s.scenarios))
+    worst = [s.ev.growth(x, s.scenarios)[0].max() for x in (a.x, b.x)]
+    assert worst[1] == pytest.approx(worst[0], abs=1e-7)
+    assert np.max(np.abs(a.x - b.x) / (s.space.upper - s.space.lower)) < 1e-5
+
+
 def test_an_eigenvalue_the_tracker_missed_is_caught_by_lapack_and_solved_again(monkeypatch):
     # Make the tracker blind to the top eigenvalue on its first use (it reports the second as the
     # first): the band solve then believes a bound that LAPACK violates at its answer. The active

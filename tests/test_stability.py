@@ -43,18 +43,16 @@ def test_neutral_tolerance_covers_the_defective_eigenvalue_error():
     assert abs(spectral_abscissa(A)) <= neutral_tolerance(A)
 
 
-def test_thread_map_is_the_loop_in_order_and_its_batches_run_in_line():
-    # Reference: the plain loop on the same matrices (LAPACK per matrix is deterministic, so the
-    # threaded answers are bit-identical); a batch inside a mapped call must not wait on the pool.
-    from tmd_design.stability import thread_map
+def test_a_stack_split_over_threads_equals_one_lapack_call():
+    # Reference: one LAPACK call on the whole stack (per-matrix LAPACK is deterministic, so the
+    # split answers are bit-identical); 3 matrices of 130x130 stay whole (numpy would hold the GIL
+    # in each part), 8 are split.
+    from tmd_design.stability import batched
 
     rng = np.random.default_rng(0)
-    stacks = [rng.standard_normal((40, 30, 30)) for _ in range(5)]
-    loop = [spectral_abscissa(A) for A in stacks]
-    threaded = thread_map(spectral_abscissa, stacks)
-    assert len(threaded) == 5
-    for a, b in zip(threaded, loop):
-        np.testing.assert_array_equal(a, b)
+    for count in (3, 8):
+        A = rng.standard_normal((count, 130, 130))
+        np.testing.assert_array_equal(batched(np.linalg.eigvals, A), np.linalg.eigvals(A))
 
 
 def test_extremes_within_rounding_go_to_the_first_grid_point():

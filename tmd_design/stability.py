@@ -15,7 +15,6 @@ indistinguishable from zero.
 from __future__ import annotations
 
 import os
-import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
@@ -32,6 +31,10 @@ SQRT_EPS = float(np.sqrt(np.finfo(float).eps))
 # Measured on 2 cores: 1.9x for 20000 6x6 matrices, 1.4-1.9x for 42 66x66 or 130x130; none for
 # 42 34x34 (below the threshold the thread hand-off costs more than it saves).
 PARALLEL_MIN_WORK = 2_000_000
+# numpy releases the GIL around a stacked LAPACK loop only when matrices x size exceeds 500
+# (measured on 2 threads: 4 130x130 matrices per thread ran 1.85x faster than in one thread, 3 per
+# thread or a single matrix no faster, 6 34x34 no faster): smaller parts are not split off.
+GIL_RELEASE_SIZE = 501
 _POOL: ThreadPoolExecutor | None = None
 _BLAS: ThreadpoolController | None = None
 
@@ -75,37 +78,14 @@ def _blas() -> ThreadpoolController:
     return _BLAS
 
 
-_IN_POOL = threading.local()  # set in thread_map's threads: their LAPACK batches run in line
-
-
-def thread_map(fn, items) -> list:
-    """``[fn(i) for i in items]`` on this process's LAPACK threads, one BLAS thread each.
-
-    For independent searches that spend their time in LAPACK on one matrix at a time (which
-    releases the GIL): the answers are those of the loop, in order.
-    """
-    items = list(items)
-    if len(items) < 2 or _pool()._max_workers == 1 or getattr(_IN_POOL, "on", False):
-        return [fn(i) for i in items]
-
-    def call(item):
-        _IN_POOL.on = True
-        try:
-            return fn(item)
-        finally:
-            _IN_POOL.on = False
-
-    with _blas().limit(limits=1, user_api="blas"):
-        return list(_pool().map(call, items))
-
-
 def batched(fn, A: np.ndarray):
     """``fn`` (a LAPACK routine over the last two axes) on a stack, in parallel chunks."""
     A = np.asarray(A)
     n = A.reshape(-1, *A.shape[-2:]).shape[0] if A.ndim >= 2 else 1
-    workers = _pool()._max_workers
-    if (A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK or workers == 1
-            or getattr(_IN_POOL, "on", False)):
+    # numpy's loop over a stack releases the GIL only above GIL_RELEASE_SIZE matrices x size:
+    # a thread's part below it runs one thread at a time
+    workers = min(_pool()._max_workers, n * A.shape[-1] // GIL_RELEASE_SIZE) if A.ndim >= 2 else 1
+    if A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK or workers < 2:
         return fn(A)
     flat = A.reshape(-1, *A.shape[-2:])
     with _blas().limit(limits=1, user_api="blas"):

@@ -61,6 +61,12 @@ ACTIVE_MAX_FIRST = 64  # most scenarios in the first subset
 # after the first round, 153-339 per start, and the starts that stalled converged.
 WARM_OPTIONS = {"warm_start_init_point": "yes", "warm_start_bound_push": 1e-9, "warm_start_mult_bound_push": 1e-9,
                 "warm_start_slack_bound_push": 1e-9, "mu_init": 1e-6}
+# The active set's intermediate checks track every scenario instead of a LAPACK pass from this
+# state-matrix size on. Measured, three starts in one process: 64-DOF chain (130x130) 3.1-3.4 s
+# against 4.3-4.4 s (3 passes of 105 scenarios became 2); 32 DOFs (66x66) 0.77-0.86 s against
+# 0.92 s; below, LAPACK is cheaper than following a long step: 16 DOFs (34x34) 1.22-1.28 s against
+# 1.06-1.09 s, and with 3 TMDs (20 DOFs, 46x46) the first follow from the start lost every scenario.
+FOLLOW_MIN_STATE_SIZE = 60
 ACTIVE_TOLERANCE_PER_S = 1e-6  # an inactive scenario this far above the bound joins the set
 ACTIVE_WINDOW = 1.0  # first set: the scenarios within this many sigma_scale of the worst at x0
 # (measured on the 64-DOF chain: 0.1 let 47-92 of 105 scenarios join over the rounds, slower)
@@ -69,13 +75,15 @@ ACTIVE_WINDOW = 1.0  # first set: the scenarios within this many sigma_scale of 
 class _BandModel:
     """Constraint values and Jacobian in (u, z) for one scenario set, cached by u."""
 
-    def __init__(self, problem: BandProblem, scen: ScenarioSet, spectra=None) -> None:
+    def __init__(self, problem: BandProblem, scen: ScenarioSet, spectra=None, tracker: BandTracker | None = None) -> None:
         self.p, self.scen = problem, scen
         self._key: bytes | None = None
         self._band = None
         self.evaluations = 0
-        self.tracker = (BandTracker(problem.ev, scen, problem.band_size, problem.cluster_gap, problem.poles.poles(scen),
-                                    spectra) if problem.tracking else None)
+        if tracker is None and problem.tracking:
+            tracker = BandTracker(problem.ev, scen, problem.band_size, problem.cluster_gap, problem.poles.poles(scen),
+                                  spectra)
+        self.tracker = tracker
 
     def _at(self, u: np.ndarray):
         key = np.asarray(u, dtype=float).tobytes()
@@ -248,26 +256,57 @@ class BandProblem:
             # a re-solve on a superset of warm's scenarios (the exchange loop appends): its active
             # scenarios join, with their multipliers
             active, last = np.union1d(active, warm.active), (warm.active, warm)
+        follow = self._follower(scen, x0, lam)
+        seeded = None  # the next round's scenarios, tracked to its start
         for round_ in range(ACTIVE_ROUNDS + 1):
             if round_ == ACTIVE_ROUNDS:
                 active = np.arange(len(scen))
+                seeded = None if seeded is None else follow.subset(active)
             carried = None if last is None else carry_multipliers(*last, active, self.band_size)
-            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm, (x0, lam[active]),
-                                  multipliers=carried)
+            sol = self.solve_band(scen.subset(active), objective, x0, margin_per_s, warm,
+                                  None if seeded is not None else (x0, lam[active]), multipliers=carried,
+                                  tracker=seeded)
             iterations, elapsed = iterations + sol.iterations, elapsed + sol.time_s
+            bound = sol.growth_bound_per_s + ACTIVE_TOLERANCE_PER_S
+            if follow is not None and round_ < ACTIVE_ROUNDS:
+                # Tracked roots are eigenvalues, so a tracked scenario above the bound is above it:
+                # it joins without a LAPACK pass. Only a round the tracker finds complete pays for
+                # LAPACK on every scenario, which accepts it or finds what the tracker missed.
+                g_tracked = follow.band(sol.x).spectral_abscissa
+                above = np.setdiff1d(np.flatnonzero(g_tracked > bound), active)
+                if above.size:
+                    above = above[np.argsort(-g_tracked[above], kind="stable")[:step]]
+                    last = (active, sol)
+                    active, x0, warm = np.union1d(active, above), sol.x, sol
+                    seeded = follow.subset(active)
+                    continue
             lam = self.ev.spectra(sol.x, scen)
             g = lam.real.max(axis=1)
-            above = np.flatnonzero(g > sol.growth_bound_per_s + ACTIVE_TOLERANCE_PER_S)
+            above = np.flatnonzero(g > bound)
             if not self.tracking:  # LAPACK bands: an active scenario is never missed
                 above = np.setdiff1d(above, active)
             if above.size == 0 or round_ == ACTIVE_ROUNDS:
                 break
             # An active scenario above the bound is an eigenvalue the tracker did not follow: the
-            # next solve re-seeds it by LAPACK at this answer.
+            # next solve re-seeds it by LAPACK at this answer, and so does the follower.
             above = above[np.argsort(-g[above], kind="stable")[:step]]
             last = (active, sol)
             active, x0, warm = np.union1d(active, above), sol.x, sol
+            follow = self._follower(scen, x0, lam)
         return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen), active=active), lam
+
+    def _follower(self, scen: ScenarioSet, x: np.ndarray, lam: np.ndarray) -> BandTracker | None:
+        """A tracker of every scenario seeded by their LAPACK eigenvalues ``lam`` at ``x``, for the
+        active set's intermediate checks (None without tracking, or where a host's pole sum is not
+        trusted: there the tracker would take LAPACK's band with eigenvectors, dearer than the check)."""
+        if not self.tracking or 2 * (self.ev.host.n_dof + self.space.n_tmd) < FOLLOW_MIN_STATE_SIZE:
+            return None
+        poles = self.poles.poles(scen)
+        if not poles.reliable.all():
+            return None
+        follow = BandTracker(self.ev, scen, self.band_size, self.cluster_gap, poles, (x, lam))
+        follow.band(x)
+        return follow
 
     def _near_active(self, g: np.ndarray, count: int = POLISH_SCENARIOS) -> np.ndarray:
         """The scenarios whose spectral abscissa ``g`` is within ``sigma_scale`` of the worst."""
@@ -296,15 +335,17 @@ class BandProblem:
                        n_scenarios=len(scen))
 
     def solve_band(self, scen: ScenarioSet, objective: str, x0: np.ndarray, margin_per_s: float = 0.0,
-                   warm: NLPSolution | None = None, spectra=None, multipliers=None) -> NLPSolution:
+                   warm: NLPSolution | None = None, spectra=None, multipliers=None,
+                   tracker: BandTracker | None = None) -> NLPSolution:
         """One IPOPT solve of the band NLP on ``scen`` from design ``x0`` (``warm``: its epigraph
         value; ``spectra``: (x0, LAPACK eigenvalues on ``scen``), when already computed;
-        ``multipliers``: (lam_x, lam_g) to warm-start IPOPT from, see :func:`carry_multipliers`)."""
+        ``multipliers``: (lam_x, lam_g) to warm-start IPOPT from, see :func:`carry_multipliers`;
+        ``tracker``: a tracker of ``scen`` holding its band at x0, instead of seeds)."""
         if objective not in OBJECTIVES:
             raise ValueError(f"objective must be one of {OBJECTIVES}, got {objective!r}")
         sig = self.options.sigma_scale_per_s
         x0 = self.space.clip(x0)
-        model = _BandModel(self, scen, spectra)
+        model = _BandModel(self, scen, spectra, tracker)
         u0 = self.to_unit(x0)
         z0 = float(model._at(u0).spectral_abscissa.max()) / sig + 1e-3
         if warm is not None:

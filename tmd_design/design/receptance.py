@@ -31,6 +31,7 @@ the tracker: the band solve's caller re-checks every answer with LAPACK (see
 
 from __future__ import annotations
 
+import copy
 from dataclasses import dataclass
 
 import numpy as np
@@ -214,6 +215,18 @@ class BandTracker:
         for i in range(len(scen)):
             f = self.hp.poles[i, fixed[i]]
             self.fixed[i, : f.size] = f
+
+    def subset(self, rows: np.ndarray) -> "BandTracker":
+        """A tracker of scenarios ``rows`` only, holding this one's roots at its last design (a
+        copy: the two follow their designs independently from here)."""
+        rows = np.asarray(rows)
+        out = copy.copy(self)
+        out.scen, out.hp, out.fixed = self.scen.subset(rows), self.hp.subset(rows), self.fixed[rows]
+        out._spectra = None if self._spectra is None else (self._spectra[0], self._spectra[1][rows])
+        out.lapack_scenarios = 0
+        if self.roots is not None:
+            out.x, out.roots, out.derivatives = self.x.copy(), self.roots[rows], self.derivatives[rows]
+        return out
 
     def _seed(self, x: np.ndarray, rows: np.ndarray) -> np.ndarray:
         """The ``width`` largest upper half-plane LAPACK eigenvalues of scenarios ``rows`` that are

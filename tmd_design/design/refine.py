@@ -13,14 +13,20 @@ the design's true worst-case function, never an estimate.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from ..stability import thread_map
+from ..forking import fork_map
 from .scenarios import ScenarioSet, UncertainAxis, point_scenarios
 
 TOP = 4  # local maxima refined
+# Searches are forked over the cores from this state-matrix size on: a search evaluates one matrix
+# at a time, which numpy's LAPACK runs holding the GIL (threads gained nothing), and a fork costs
+# about 70 ms (measured, 64-DOF chain with one TMD, 130x130: 94 evaluations took 0.85 s in one
+# process; 34x34 takes 0.2 ms per evaluation, where a fork would cost more than the searches).
+FORK_MIN_STATE_SIZE = 100
 # of the axis range: the worst point's position is reported too, and near a smooth maximum it is
 # the ill-determined part (1e-6 would move the reported positions by 1e-8, the growth rates not at all)
 XATOL = 1e-9
@@ -84,7 +90,11 @@ def refine_points(ev, x: np.ndarray, points: ScenarioSet, g_points: np.ndarray, 
                     best, u[k] = -float(res.fun), float(res.x)
         return u, f, best
 
-    found = thread_map(search, range(len(points)))  # independent searches, one LAPACK matrix at a time each
+    size = 2 * (ev.host.n_dof + ev.space.n_tmd)
+    if size >= FORK_MIN_STATE_SIZE:
+        found = fork_map([partial(search, i) for i in range(len(points))])
+    else:
+        found = [search(i) for i in range(len(points))]
     values, factors, growth = [r[0] for r in found], [r[1] for r in found], [r[2] for r in found]
     if not values:
         return None, np.zeros(0)
