@@ -290,3 +290,22 @@ def test_a_host_at_its_own_coalescence_is_left_to_lapack():
         got, ref = tracker.band(x), band(s.ev, x, s.scenarios, 3)
         np.testing.assert_array_equal(got.eigenvalues, ref.eigenvalues)
         np.testing.assert_array_equal(got.derivatives, ref.derivatives)
+
+
+@pytest.mark.parametrize("n_tmd", [1, 2, 3, 4])
+def test_newtons_determinant_and_slope_are_the_adjugate_forms(n_tmd):
+    # Reference: det X and tr(adj X X') from the adjugate path (_pencil, Jacobi's formula), on
+    # random poles, residues and TMD values; the entry-wise forms agree to rounding (1e-14).
+    from tmd_design.design.receptance import HostPoles, _newton_terms, _pencil
+
+    rng = np.random.default_rng(n_tmd)
+    S, K, P = 5, 7, 12
+    hp = HostPoles(rng.standard_normal((S, P)) + 1j * rng.standard_normal((S, P)),
+                   rng.standard_normal((S, P, n_tmd, n_tmd)) + 1j * rng.standard_normal((S, P, n_tmd, n_tmd)),
+                   np.ones(S, dtype=bool))
+    lam = rng.standard_normal((S, K)) + 1j * rng.standard_normal((S, K))
+    m, k, c = (rng.random((S, n_tmd)) + 0.5 for _ in range(3))
+    _, _, det, slope = _pencil(hp, lam, m, k, c)
+    got_det, got_slope = _newton_terms(hp, lam, m, k, c)
+    np.testing.assert_allclose(got_det, det, rtol=0, atol=1e-14 * np.abs(det).max())
+    np.testing.assert_allclose(got_slope, slope, rtol=0, atol=1e-14 * np.abs(slope).max())

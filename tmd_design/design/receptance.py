@@ -139,9 +139,15 @@ def _receptance(hp: HostPoles, lam: np.ndarray) -> tuple[np.ndarray, np.ndarray]
     S, K = lam.shape
     nt = hp.residues.shape[-1]
     R = hp.residues.reshape(S, -1, nt * nt)
-    inv = 1.0 / (lam[:, :, None] - hp.poles[:, None, :])  # (S, K, 2n)
+    # in place: this runs at every Newton step of every tracked eigenvalue, and the temporaries
+    # cost more than the arithmetic (measured, 64 scenarios x 17 roots x 34 poles: 0.27 ms
+    # against 0.56-0.66 ms)
+    inv = np.subtract(lam[:, :, None], hp.poles[:, None, :])  # (S, K, 2n)
+    np.reciprocal(inv, out=inv)
     G = np.matmul(inv, R).reshape(S, K, nt, nt)
-    dG = -np.matmul(inv * inv, R).reshape(S, K, nt, nt)
+    inv *= inv
+    dG = np.matmul(inv, R).reshape(S, K, nt, nt)
+    np.negative(dG, out=dG)
     return G, dG
 
 
@@ -174,6 +180,14 @@ def _pencil(hp: HostPoles, lam: np.ndarray, m, k, c):
     """G, adj X, det X and tr(adj X X') = d det X / dl at ``lam`` (S, K) for TMD values m, k, c
     (S, nt); the Newton step is -det X / tr(adj X X')."""
     G, dG = _receptance(hp, lam)
+    if G.shape[-1] == 1:  # one TMD: X is a scalar, adj X = 1 (the general path's 4-D temporaries cost 2x)
+        g, dg = G[..., 0, 0], dG[..., 0, 0]
+        m, k, c = m[:, :1], k[:, :1], c[:, :1]
+        l2 = lam * lam
+        N = m * l2 * (c * lam + k)
+        det = m * l2 + c * lam + k + N * g
+        trace = 2.0 * m * lam + c + m * lam * (3.0 * c * lam + 2.0 * k) * g + N * dg
+        return G, np.ones_like(G), det, trace
     l = lam[:, :, None]
     m, k, c = m[:, None, :], k[:, None, :], c[:, None, :]
     d = m * l**2 + c * l + k
@@ -185,6 +199,37 @@ def _pencil(hp: HostPoles, lam: np.ndarray, m, k, c):
     Xp = dd[..., :, None] * eye + dN[..., :, None] * G + N[..., :, None] * dG
     adj, det = _adjugate(X)
     return G, adj, det, np.einsum("skab,skba->sk", adj, Xp)
+
+
+def _newton_terms(hp: HostPoles, lam: np.ndarray, m, k, c) -> tuple[np.ndarray, np.ndarray]:
+    """det X and d det X / dl = tr(adj X X') at ``lam`` (S, K), from X's entries: Newton needs no
+    adjugate (its stacks cost as much as the receptance, measured with 3 TMDs)."""
+    G, dG = _receptance(hp, lam)
+    nt = G.shape[-1]
+    if nt > 3:
+        _, _, det, trace = _pencil(hp, lam, m, k, c)
+        return det, trace
+    l = lam[:, :, None]
+    m, k, c = m[:, None, :], k[:, None, :], c[:, None, :]
+    N = m * l**2 * (c * l + k)
+    dN = m * l * (3.0 * c * l + 2.0 * k)
+    X = N[..., :, None] * G
+    Xp = dN[..., :, None] * G + N[..., :, None] * dG
+    i = np.arange(nt)
+    X[..., i, i] += m * l**2 + c * l + k
+    Xp[..., i, i] += 2.0 * m * l + c
+    if nt == 1:
+        return X[..., 0, 0], Xp[..., 0, 0]
+    x = [[X[..., a, b] for b in range(nt)] for a in range(nt)]
+    xp = [[Xp[..., a, b] for b in range(nt)] for a in range(nt)]
+    if nt == 2:
+        det = x[0][0] * x[1][1] - x[0][1] * x[1][0]
+        return det, xp[0][0] * x[1][1] + x[0][0] * xp[1][1] - xp[0][1] * x[1][0] - x[0][1] * xp[1][0]
+    cof = [[x[(a + 1) % 3][(b + 1) % 3] * x[(a + 2) % 3][(b + 2) % 3]
+            - x[(a + 1) % 3][(b + 2) % 3] * x[(a + 2) % 3][(b + 1) % 3] for b in range(3)] for a in range(3)]
+    det = x[0][0] * cof[0][0] + x[0][1] * cof[0][1] + x[0][2] * cof[0][2]
+    trace = sum(cof[a][b] * xp[a][b] for a in range(3) for b in range(3))
+    return det, trace
 
 
 class BandTracker:
@@ -247,18 +292,25 @@ class BandTracker:
         return lam[:, : self.width]
 
     def _correct(self, hp: HostPoles, lam: np.ndarray, m, k, c) -> tuple[np.ndarray, np.ndarray]:
-        """Newton on det X = 0 from ``lam`` (S, K); (roots, converged per scenario)."""
-        ok = np.ones(lam.shape[0], dtype=bool)
+        """Newton on det X = 0 from ``lam`` (S, K); (roots, converged per scenario). A scenario
+        whose roots have converged leaves the iteration (measured on the 16-DOF chain: 68 roots
+        unconverged after the first step, 4 after the third, 0 after the fourth)."""
+        lam = np.array(lam, dtype=complex)
+        todo = np.arange(lam.shape[0])
+        last = np.zeros_like(lam)
         for _ in range(NEWTON_MAX_ITER):
-            _, _, det, trace = _pencil(hp, lam, m, k, c)
+            sub = hp if todo.size == lam.shape[0] else hp.subset(todo)
+            det, trace = _newton_terms(sub, lam[todo], m[todo], k[todo], c[todo])
             with np.errstate(divide="ignore", invalid="ignore"):
                 step = -det / trace
             step = np.where(np.isfinite(step), step, 0.0)
-            lam = lam + step
-            if np.all(np.abs(step) <= NEWTON_TOLERANCE * np.abs(lam) + 1e-300):
+            lam[todo] += step
+            last[todo] = step
+            todo = todo[~np.all(np.abs(step) <= NEWTON_TOLERANCE * np.abs(lam[todo]) + 1e-300, axis=1)]
+            if todo.size == 0:
                 break
-        else:
-            ok &= np.all(np.abs(step) <= 1e3 * NEWTON_TOLERANCE * np.abs(lam), axis=1)
+        ok = np.ones(lam.shape[0], dtype=bool)
+        ok[todo] = np.all(np.abs(last[todo]) <= 1e3 * NEWTON_TOLERANCE * np.abs(lam[todo]), axis=1)
         return lam, ok & np.all(np.isfinite(lam), axis=1)
 
     def _follow(self, x: np.ndarray, rows: np.ndarray, substeps: int) -> tuple[np.ndarray, np.ndarray]:
