@@ -33,12 +33,17 @@ def state_matrices(M: np.ndarray, D: np.ndarray, K: np.ndarray) -> np.ndarray:
     scaling instead of a solve."""
     n = M.shape[-1]
     diag = np.diagonal(M, axis1=-2, axis2=-1)
-    if not np.array_equal(M, diag[..., :, None] * np.eye(n)):
+    if np.count_nonzero(M) != np.count_nonzero(diag):  # an off-diagonal mass entry
         return state_matrix(M, D, K)
+    # written in place: on the 64-DOF host the temporaries took 0.3 ms a matrix, as long as
+    # building every matrix of a dense check
     A = np.zeros(M.shape[:-2] + (2 * n, 2 * n))
-    A[..., :n, n:] = np.eye(n)
-    A[..., n:, :n] = -K / diag[..., :, None]
-    A[..., n:, n:] = -D / diag[..., :, None]
+    i = np.arange(n)
+    A[..., i, n + i] = 1.0
+    lower = A[..., n:, :]
+    np.divide(K, diag[..., :, None], out=lower[..., :n])
+    np.divide(D, diag[..., :, None], out=lower[..., n:])
+    np.negative(lower, out=lower)
     return A
 
 
