@@ -163,25 +163,35 @@ def test_a_trackers_subset_follows_its_scenarios_as_the_whole_tracker_would():
 
 
 def test_tracked_intermediate_checks_save_lapack_passes_and_keep_the_answer(monkeypatch):
-    # A first subset of 8 scenarios grows over the rounds. Checking the rounds in between by the
-    # tracker instead of LAPACK must not change the answer (worst case to 1e-7 1/s, design to 1e-5
-    # of the box: the rounds' seeds differ by rounding), the eigenvalues returned must still be
-    # LAPACK's at the answer, and fewer scenarios go through LAPACK.
+    # From 2 % of the box off the optimum, a first subset of 8 scenarios grows over the rounds.
+    # Checking the rounds in between by the tracker instead of LAPACK must not change the answer
+    # (worst case to 1e-7 1/s, design to 1e-5 of the box: the rounds' seeds differ by rounding),
+    # the eigenvalues returned must still be LAPACK's at the answer, and fewer scenarios go through
+    # LAPACK, counting the tracker's own re-seeds (measured: 70 against 105, none re-seeded).
     _, _, s = chain_setup(1)
+    optimum = s.problem.solve_band(s.scenarios, "min_max_growth", s.space.center()).x
+    x0 = s.space.clip(optimum + 0.02 * (s.space.upper - s.space.lower) * np.array([1.0, -1.0, 1.0]))
     monkeypatch.setattr(band_module, "ACTIVE_MAX_FIRST", 1)
     evaluator = type(s.ev)
-    spectra, passes = evaluator.spectra, []
+    spectra, tracked_band, passes = evaluator.spectra, BandTracker.band, []
 
     def counted(self, x, scen):
         passes.append(len(scen))
         return spectra(self, x, scen)
 
+    def reseeds_counted(self, x):
+        before = self.lapack_scenarios
+        out = tracked_band(self, x)
+        passes.append(self.lapack_scenarios - before)
+        return out
+
     monkeypatch.setattr(evaluator, "spectra", counted)
+    monkeypatch.setattr(BandTracker, "band", reseeds_counted)
     out = {}
     for name, threshold in (("lapack", 10**9), ("tracked", 0)):
         monkeypatch.setattr(band_module, "FOLLOW_MIN_STATE_SIZE", threshold)
         passes.clear()
-        sol, lam = s.problem._solve_active(s.scenarios, "min_max_growth", s.space.center(), 0.0, None)
+        sol, lam = s.problem._solve_active(s.scenarios, "min_max_growth", x0, 0.0, None)
         out[name] = sol, lam, sum(passes)
     (a, _, lapack_a), (b, lam_b, lapack_b) = out["lapack"], out["tracked"]
     assert lapack_a > 2 * len(s.scenarios), "one round only: the test does not exercise the checks"
@@ -190,6 +200,29 @@ def test_tracked_intermediate_checks_save_lapack_passes_and_keep_the_answer(monk
     worst = [s.ev.growth(x, s.scenarios)[0].max() for x in (a.x, b.x)]
     assert worst[1] == pytest.approx(worst[0], abs=1e-7)
     assert np.max(np.abs(a.x - b.x) / (s.space.upper - s.space.lower)) < 1e-5
+
+
+def test_a_follower_that_loses_its_scenarios_gives_way_to_lapack(monkeypatch):
+    # From the box centre the first round's answer is too far for the tracker to follow most
+    # scenarios (it re-seeds them by LAPACK): from then on the rounds are checked by LAPACK passes
+    # alone, and the answer is the one every check by LAPACK gives (1e-7 1/s).
+    _, _, s = chain_setup(1)
+    monkeypatch.setattr(band_module, "ACTIVE_MAX_FIRST", 1)
+    made, follower = [], band_module.BandProblem._follower
+
+    def spy(self, *args):
+        made.append(follower(self, *args))
+        return made[-1]
+
+    monkeypatch.setattr(band_module.BandProblem, "_follower", spy)
+    answers = {}
+    for name, threshold in (("lapack", 10**9), ("tracked", 0)):
+        monkeypatch.setattr(band_module, "FOLLOW_MIN_STATE_SIZE", threshold)
+        made.clear()
+        answers[name] = s.problem._solve_active(s.scenarios, "min_max_growth", s.space.center(), 0.0, None)[0]
+    assert len(made) == 1 and made[0] is not None and made[0].lapack_scenarios > len(s.scenarios) // 2
+    worst = [s.ev.growth(answers[k].x, s.scenarios)[0].max() for k in ("lapack", "tracked")]
+    assert worst[1] == pytest.approx(worst[0], abs=1e-7)
 
 
 def test_an_eigenvalue_the_tracker_missed_is_caught_by_lapack_and_solved_again(monkeypatch):

@@ -232,7 +232,11 @@ class BandProblem:
         (no vectors) of every scenario add the ``2 (n + 1)`` worst of those above the solve's
         bound, and the solve continues warm from its answer. With tracked bands (``tracking``) the
         same LAPACK check also catches an active scenario whose spectral abscissa the tracker did
-        not follow: that solve is repeated, re-seeded at its answer. The answer satisfies the
+        not follow: that solve is repeated, re-seeded at its answer. On a large host
+        (``FOLLOW_MIN_STATE_SIZE``) a tracker of every scenario checks first: the scenarios it
+        finds above the bound join without a LAPACK pass (tracked roots are eigenvalues), and
+        LAPACK runs only on a round the tracker finds complete, to accept it or to catch what the
+        tracker missed; so every answer returned has passed LAPACK on every scenario. The answer satisfies the
         epigraph on every scenario (to ``ACTIVE_TOLERANCE_PER_S``); after ``ACTIVE_ROUNDS`` rounds
         the last solve carries them all. Every round after the first starts IPOPT from the last
         round's answer and multipliers (``WARM_OPTIONS``); so does the first, with the scenarios
@@ -272,9 +276,12 @@ class BandProblem:
                 # Tracked roots are eigenvalues, so a tracked scenario above the bound is above it:
                 # it joins without a LAPACK pass. Only a round the tracker finds complete pays for
                 # LAPACK on every scenario, which accepts it or finds what the tracker missed.
+                lost = follow.lapack_scenarios
                 g_tracked = follow.band(sol.x).spectral_abscissa
                 above = np.setdiff1d(np.flatnonzero(g_tracked > bound), active)
-                if above.size:
+                if follow.lapack_scenarios - lost > len(scen) // 2:
+                    follow = None  # steps too long to follow: LAPACK passes are cheaper from here
+                elif above.size:
                     above = above[np.argsort(-g_tracked[above], kind="stable")[:step]]
                     last = (active, sol)
                     active, x0, warm = np.union1d(active, above), sol.x, sol
@@ -292,7 +299,8 @@ class BandProblem:
             above = above[np.argsort(-g[above], kind="stable")[:step]]
             last = (active, sol)
             active, x0, warm = np.union1d(active, above), sol.x, sol
-            follow = self._follower(scen, x0, lam)
+            if follow is not None:
+                follow = self._follower(scen, x0, lam)
         return replace(sol, iterations=iterations, time_s=elapsed, n_scenarios=len(scen), active=active), lam
 
     def _follower(self, scen: ScenarioSet, x: np.ndarray, lam: np.ndarray) -> BandTracker | None:
