@@ -518,3 +518,21 @@ def test_verified_worst_case_is_refined_between_grid_points_and_the_certificate_
     # (1e-9 1/s: two LAPACK evaluations of the same point, SI against nondimensional, differ by 2e-12)
     assert c.certified and c.decay_rate_per_s <= -r.worst_case_growth_rate <= c.upper_bound_per_s + 1e-9
     assert c.upper_bound_at_r == pytest.approx(0.732631, abs=2e-6)
+
+
+def test_forked_refinement_equals_the_refinement_in_line(high, monkeypatch):
+    # Large hosts fork the refinement's searches (numpy holds the GIL for one matrix); the answers
+    # must be those of the searches in this process, to the last bit (each search is deterministic).
+    from tmd_design.design import refine
+
+    s = setup(high, DesignSpec(baselines={"enabled": False}))
+    x = s.space.center()
+    g = s.ev.growth(x, s.dense)[0]
+    monkeypatch.setattr(refine, "FORK_MIN_STATE_SIZE", 10**9)
+    in_line = refine.refine_worst(s.ev, x, s.dense, g, s.counts, s.axes)
+    monkeypatch.setattr(refine, "FORK_MIN_STATE_SIZE", 0)
+    forked = refine.refine_worst(s.ev, x, s.dense, g, s.counts, s.axes)
+    assert len(in_line[1]) == refine.TOP
+    np.testing.assert_array_equal(forked[1], in_line[1])
+    np.testing.assert_array_equal(forked[0].uncertain, in_line[0].uncertain)
+    assert in_line[1].max() >= g.max()  # the grid's worst point is among those refined, never lowered
