@@ -180,14 +180,6 @@ def _pencil(hp: HostPoles, lam: np.ndarray, m, k, c):
     """G, adj X, det X and tr(adj X X') = d det X / dl at ``lam`` (S, K) for TMD values m, k, c
     (S, nt); the Newton step is -det X / tr(adj X X')."""
     G, dG = _receptance(hp, lam)
-    if G.shape[-1] == 1:  # one TMD: X is a scalar, adj X = 1 (the general path's 4-D temporaries cost 2x)
-        g, dg = G[..., 0, 0], dG[..., 0, 0]
-        m, k, c = m[:, :1], k[:, :1], c[:, :1]
-        l2 = lam * lam
-        N = m * l2 * (c * lam + k)
-        det = m * l2 + c * lam + k + N * g
-        trace = 2.0 * m * lam + c + m * lam * (3.0 * c * lam + 2.0 * k) * g + N * dg
-        return G, np.ones_like(G), det, trace
     l = lam[:, :, None]
     m, k, c = m[:, None, :], k[:, None, :], c[:, None, :]
     d = m * l**2 + c * l + k
