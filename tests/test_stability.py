@@ -44,9 +44,9 @@ def test_neutral_tolerance_covers_the_defective_eigenvalue_error():
 
 
 def test_a_stack_split_over_threads_equals_one_lapack_call():
-    # Reference: one LAPACK call on the whole stack (per-matrix LAPACK is deterministic, so the
-    # split answers are bit-identical); 3 matrices of 130x130 stay whole (numpy would hold the GIL
-    # in each part), 8 are split.
+    # Reference: one LAPACK call on the whole stack (per-matrix LAPACK is deterministic, so a
+    # split answer is bit-identical): 3 matrices of 130x130, kept whole (numpy would hold the GIL in
+    # each part), and 8, split over the threads where the machine has two cores.
     from tmd_design.stability import batched
 
     rng = np.random.default_rng(0)

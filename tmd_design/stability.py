@@ -82,10 +82,12 @@ def batched(fn, A: np.ndarray):
     """``fn`` (a LAPACK routine over the last two axes) on a stack, in parallel chunks."""
     A = np.asarray(A)
     n = A.reshape(-1, *A.shape[-2:]).shape[0] if A.ndim >= 2 else 1
+    if A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK:
+        return fn(A)
     # numpy's loop over a stack releases the GIL only above GIL_RELEASE_SIZE matrices x size:
     # a thread's part below it runs one thread at a time
-    workers = min(_pool()._max_workers, n * A.shape[-1] // GIL_RELEASE_SIZE) if A.ndim >= 2 else 1
-    if A.ndim < 3 or n < 2 or n * A.shape[-1] ** 3 < PARALLEL_MIN_WORK or workers < 2:
+    workers = min(_pool()._max_workers, n * A.shape[-1] // GIL_RELEASE_SIZE)
+    if workers < 2:
         return fn(A)
     flat = A.reshape(-1, *A.shape[-2:])
     with _blas().limit(limits=1, user_api="blas"):

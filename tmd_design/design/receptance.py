@@ -196,11 +196,11 @@ def _pencil(hp: HostPoles, lam: np.ndarray, m, k, c):
 def _newton_terms(hp: HostPoles, lam: np.ndarray, m, k, c) -> tuple[np.ndarray, np.ndarray]:
     """det X and d det X / dl = tr(adj X X') at ``lam`` (S, K), from X's entries: Newton needs no
     adjugate (its stacks cost as much as the receptance, measured with 3 TMDs)."""
-    G, dG = _receptance(hp, lam)
-    nt = G.shape[-1]
+    nt = hp.residues.shape[-1]
     if nt > 3:
         _, _, det, trace = _pencil(hp, lam, m, k, c)
         return det, trace
+    G, dG = _receptance(hp, lam)
     l = lam[:, :, None]
     m, k, c = m[:, None, :], k[:, None, :], c[:, None, :]
     N = m * l**2 * (c * l + k)
