@@ -305,6 +305,23 @@ def sec_monte_carlo(d: dict) -> tuple[str, list[str]]:
             + table(["executor", "time [s]", "evals/s", "speed-up", "start-up [s]", "identical", "cores used"], body)), []
 
 
+def _designer_parts(d: dict) -> list[list]:
+    """Rows of the designer's time split (checks, sensitivity report, rest) against SLSQP's time."""
+    rows = []
+    for row in d["scaling"]:
+        des, sq = row["contenders"].get("designer", {}), row["contenders"].get("slsqp_centre", {})
+        runs = [r for r in des.get("runs", []) if r.get("status") == "ok" and "verification_time_s" in r]
+        if not runs or sq.get("status") != "ok":
+            continue
+        checks = statistics.median(r["verification_time_s"] for r in runs)
+        sens = statistics.median(r["sensitivity_time_s"] for r in runs)
+        total = des["median_time_s"]
+        rows.append([row["size"], row["n_tmd"], f"{total:.3g}", f"{checks:.3g}", f"{sens:.3g}",
+                     f"{total - checks - sens:.3g}", f"{sq['median_time_s']:.3g}",
+                     f"{(checks + sens) / sq['median_time_s']:.2f}"])
+    return rows
+
+
 def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
     cont = ["designer", "slsqp_centre", "slsqp_best_of_3", "pygranso", "differential_evolution"]
     body, heads = [], []
@@ -351,6 +368,17 @@ def sec_designer_scaling(d: dict) -> tuple[str, list[str]]:
            "(`--contenders`)."
            + (f" Note: {d['setup']['rerun_3_tmd_rows']}." if d["setup"].get("rerun_3_tmd_rows") else "")
            + probe_note(d) + "\n\n" + table(["DOFs", "TMDs", *cont, "designer formulation"], body))
+    parts = _designer_parts(d)
+    if parts:
+        txt += ("\n\nWhat the designer's time is made of (medians over its runs): its LAPACK checks (every start's "
+                "scenarios, screenings, the dense verification with its refinement), the sensitivity report (each free "
+                "variable moved by its tolerance, on the dense grid) and the rest (NLP build, box screening, IPOPT "
+                "starts, exchange re-solves). The last column is the checks and the report alone as a share of "
+                "SLSQP's whole solve (SLSQP's own answer is checked outside its clock): where it is near or above 0.5, "
+                "the designer cannot take half of SLSQP's time while it keeps these checks and this report, however "
+                "fast its starts.\n\n"
+                + table(["DOFs", "TMDs", "designer [s]", "checks [s]", "sensitivity [s]", "rest [s]", "SLSQP (centre) [s]",
+                         "(checks + sensitivity) / SLSQP"], parts))
     cx = d.get("crossover") or []
     if cx:
         txt += ("\n\nCrossover of the designer's two NLP formulations (one TMD; `factor_max_dof` is the largest "
