@@ -42,6 +42,7 @@ BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
     "designer_scaling": ("bench_designer_scaling.py", ["--timeout", "300"], ["--quick"], 6 * 3600),
     "fuzz_inputs": ("fuzz_inputs.py", [], ["--per-problem", "20"], 900),
     "fe": ("bench_fe.py", ["--repeats", "2"], ["--repeats", "1"], 3600),
+    "report_figures": ("bench_report_figures.py", [], ["--quick"], 3600),
 }
 
 
@@ -441,6 +442,28 @@ def sec_fe(d: dict) -> tuple[str, list[str]]:
             + table(["measure", *cols], rows), head)
 
 
+def sec_report_figures(d: dict) -> tuple[str, list[str]]:
+    body, heads = [], []
+    for r in d["rows"]:
+        b, fu, c = r["budgeted"], r.get("full"), r["budgeted_counts"]
+        body.append([r["size"], f"{r['design_s']:.3g}", f"{c['drift']} / {c['locus']} / {c['map']} x {c['map']}",
+                     f"{b['total_s']:.3g}", f"{b['stability_maps_s']:.3g}",
+                     f(fu and fu["total_s"], ".3g"), f(fu and fu["stability_maps_s"], ".3g"),
+                     f(r.get("map_corner_difference_per_s"), ".1e")])
+        if fu:
+            heads.append(f"report figures, {r['size']} DOFs: {b['total_s']:.3g} s with the budgeted counts against "
+                         f"{fu['total_s']:.3g} s with the full ones (the design itself {r['design_s']:.3g} s)")
+    return ("Chain hosts of `bench_designer_scaling.py` (one TMD, 21 drift samples, tolerance corners), one run each: "
+            "the design, then in the same process the report's drift curves, root locus and two stability maps "
+            "with the budgeted counts (`tmd_design/design/budget.py`) and with the full counts every host had "
+            "before (601 / 301 points, 41 x 41 maps). The last column: the largest difference of the two maps at "
+            "the designs both grids hold (their corners), a check that only the resolution changed."
+            + probe_note(d) + "\n\n"
+            + table(["DOFs", "design [s]", "budgeted counts (drift / locus / map)", "figures, budgeted [s]",
+                     "of which maps [s]", "figures, full counts [s]", "of which maps [s]",
+                     "map difference at shared designs [1/s]"], body)), heads
+
+
 SECTIONS = {
     "design_baselines": ("1. Robust design on the shipped brake-moan problem", sec_design_baselines),
     "design": ("1b. Designer vs DE and grids on both calibrated hosts (bench_design.py)", sec_design),
@@ -453,6 +476,7 @@ SECTIONS = {
     "designer_scaling": ("8. The designer against strong contenders on large hosts", sec_designer_scaling),
     "fuzz_inputs": ("9. Malformed inputs", sec_fuzz_inputs),
     "fe": ("10. Finite-element model (CEA, design, full-model verification)", sec_fe),
+    "report_figures": ("11. The design report's figures on large hosts", sec_report_figures),
 }
 
 

@@ -6,15 +6,27 @@ keep their full value up to ``FULL_DOF`` DOFs (every shipped 2-DOF problem, the 
 numbers unchanged) and shrink like 1 / n^3 beyond, down to a floor that still resolves a
 growth-rate curve between the optimisation samples: the dense verification grid (refined at its
 worst local maxima by :mod:`.refine` in any case) and the box screening of the optimality
-record. The counts used are reported with every design (``n_dense``, ``screened_points``).
+record. The counts used are reported with every design (``n_dense``, ``screened_points``). The
+report's drift curves, root locus and stability maps (:mod:`.curves`) shrink beyond their own
+sizes; the report states each map's grid.
 """
 
 from __future__ import annotations
+
+import math
 
 FULL_DOF = 8  # host + TMD DOFs up to which every count keeps its full default
 DENSE_POINTS_FULL, DENSE_POINTS_FLOOR = 2001, 101
 DENSE_POINTS_2D_FULL, DENSE_POINTS_2D_FLOOR = 201, 31
 SCREEN_POINTS_FLOOR = 24  # plus 8 per free design variable
+# The report's curves along the drift axis (:mod:`.curves`): drift curves and root locus.
+DRIFT_CURVE_POINTS_FULL, ROOT_LOCUS_POINTS_FULL, CURVE_POINTS_FLOOR = 601, 301, 101
+# The report's (mass ratio, damping ratio) stability maps: points per axis. The full map, over 21
+# drift samples at MAP_FULL_DOF DOFs, is the LAPACK work every larger host's map is given (measured
+# before this budget: the two 41 x 41 maps took 6.2 s on a 16-DOF chain host, 30 s on a 32-DOF
+# one, five and eighteen times the design itself). At FULL_DOF the FE disc's thin stable band
+# (mass ratio 0.02-0.06 of 0.01-0.36) kept one or two rows of a 13 x 13 map: too coarse to read.
+MAP_POINTS_FULL, MAP_POINTS_FLOOR, MAP_FULL_DOF, MAP_REFERENCE_SAMPLES = 41, 9, 12, 21
 
 
 def _scale(n_dof: int) -> float:
@@ -50,3 +62,20 @@ def screening_drift_stride(n_dof: int, n_samples: int) -> int:
     if n_dof <= FULL_DOF or n_samples <= 7:
         return 1
     return max(1, (n_samples - 1) // 6)
+
+
+def curve_points(full: int, n_dof: int) -> int:
+    """Points of a report curve along the drift axis: ``full`` up to ``FULL_DOF`` DOFs, scaled by
+    the size beyond, at least 101."""
+    return min(full, max(CURVE_POINTS_FLOOR, _odd(full * _scale(n_dof))))
+
+
+def map_points(n_dof: int, n_samples: int) -> int:
+    """Points per axis of a report's stability map over ``n_samples`` drift samples: 41 up to
+    ``MAP_FULL_DOF`` DOFs; beyond, as many as keep the map's LAPACK work (points^2 x samples x
+    size^3) at that of the 41 x 41 map over 21 samples at ``MAP_FULL_DOF``, at least 9."""
+    if n_dof <= MAP_FULL_DOF:
+        return MAP_POINTS_FULL
+    work = (MAP_FULL_DOF / n_dof) ** 3 * MAP_REFERENCE_SAMPLES / max(1, n_samples)
+    p = MAP_POINTS_FULL * math.sqrt(work)
+    return int(min(MAP_POINTS_FULL, max(MAP_POINTS_FLOOR, _odd(p))))

@@ -40,13 +40,17 @@ class DriftCurve:
 @dataclass(frozen=True)
 class StabilityMap:
     """Worst case over the optimisation drift samples (nominal corner) on a (mass, damping) grid
-    at one tuning ratio, one TMD; ``worst_growth_rate_per_s`` has shape (n_mass, n_damping)."""
+    at one tuning ratio, one TMD; ``worst_growth_rate_per_s`` has shape (n_mass, n_damping);
+    ``drift_samples``: how many samples each value is the worst of; ``full_points``: the points per
+    axis of a small host's map (a larger host's map has fewer, :func:`.budget.map_points`)."""
 
     title: str
     tuning_ratio: float
     mass_ratio: np.ndarray = field(repr=False)
     damping_ratio: np.ndarray = field(repr=False)
     worst_growth_rate_per_s: np.ndarray = field(repr=False)
+    drift_samples: int = 0
+    full_points: int = 0
 
 
 @dataclass(frozen=True)

@@ -261,8 +261,15 @@ def objective_markdown(r, figures) -> str:
         lines += ["", figures.add(f"design_{r.objective}_root_locus", draw_root_locus(r),
                                   "Root locus of the optimum against the drift factor")]
     if c is not None and c.maps:
+        m = c.maps[0]
         lines += ["", figures.add(f"design_{r.objective}_map", draw_stability_maps(r),
                                   "Worst-case stability map over (mass ratio, damping ratio)")]
+        grid = (f"Each map: {m.mass_ratio.size} x {m.damping_ratio.size} designs, each the worst of "
+                f"{m.drift_samples} drift samples (nominal tolerance corner, LAPACK)")
+        if m.mass_ratio.size < m.full_points:
+            grid += (f"; fewer than the {m.full_points} x {m.full_points} of a small host, since a map's "
+                     "LAPACK work is budgeted by the host's size (`tmd_design/design/budget.py`)")
+        lines += ["", grid + "."]
         off = off_map_designs(r)
         if off:
             lines += ["", off]
