@@ -10,6 +10,8 @@ from types import MappingProxyType
 import casadi as ca
 import numpy as np
 
+from ..casadi_batch import dense_batch, densified
+
 
 # ky_drift multiplies k_y of the friction oscillator, and the structural stiffness of a matrix model.
 DRIFT_TARGETS = {"friction_2dof": "ky_N_per_m", "matrix": "stiffness_scale"}
@@ -158,20 +160,22 @@ class SymbolicModel:
         M, D, K = self.matrices_function(self.parameter_vector(values))
         return np.array(M), np.array(D), np.array(K)
 
+    @cached_property
+    def _dense_state_function(self) -> ca.Function:
+        return densified(self.state_function)
+
+    @cached_property
+    def _dense_matrices_function(self) -> ca.Function:
+        return densified(self.matrices_function)
+
     def state_matrices(self, P: np.ndarray) -> np.ndarray:
         """State matrices of a batch of parameter vectors, shape (N, 2n, 2n), in one CasADi call."""
-        P = np.atleast_2d(np.asarray(P, dtype=float))
-        N = P.shape[0]
-        m = 2 * self.n_dof
-        out = np.array(self.state_function.map(N)(P.T))
-        return out.reshape(m, N, m).transpose(1, 0, 2)
+        return dense_batch(self._dense_state_function, np.atleast_2d(P))[0]
 
     def matrices_batch(self, P: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(M, D, K) stacks of shape (N, n, n) for a batch of parameter vectors."""
-        P = np.atleast_2d(np.asarray(P, dtype=float))
-        N, n = P.shape[0], self.n_dof
-        outs = self.matrices_function.map(N)(P.T)
-        return tuple(np.array(o).reshape(n, N, n).transpose(1, 0, 2) for o in outs)
+        M, D, K = dense_batch(self._dense_matrices_function, np.atleast_2d(P))
+        return M, D, K
 
     def substitute(self, values: Mapping[str, ca.SX | float]) -> tuple[ca.SX, ca.SX, ca.SX]:
         """M, D, K with some parameters replaced by expressions (e.g. design variables)."""

@@ -27,6 +27,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from ..casadi_batch import dense_batch, densified
 from ..models import SymbolicModel
 from ..stability import spectral_abscissa, time_scale
 from .scenarios import ParameterVariation, Scenario
@@ -262,7 +263,7 @@ class _Run:
 
     def finish(self, t: np.ndarray, zs: np.ndarray, diverged: bool, t_div: float | None, message: str) -> Trajectory:
         n = len(self.dof_names)
-        extra = {key: np.array(f.map(len(t))(zs.T, t.reshape(1, -1))).ravel() for key, f in self.sig_fns.items()}
+        extra = {key: dense_batch(densified(f), zs, t)[0].ravel() for key, f in self.sig_fns.items()}
         return Trajectory(
             name=self.name,
             dof_names=self.dof_names,
@@ -310,7 +311,7 @@ def parameter_history(
     t = ca.SX.sym("t")
     f = ca.Function("p_of_t", [t], [parameter_expressions(model, t, values, variations)])
     times = np.atleast_1d(np.asarray(times, dtype=float))
-    return np.array(f.map(times.size)(times.reshape(1, -1))).T
+    return dense_batch(densified(f), times)[0][:, :, 0]
 
 
 def frozen_abscissa(
