@@ -51,3 +51,48 @@ def test_differential_evolution_with_early_rejection_is_the_same_run(high, objec
     assert fast.worst_case_growth_rate == full.worst_case_growth_rate
     assert full.settings["scenario_evaluations"] == full.settings["scenario_evaluations_full"]
     assert fast.settings["scenario_evaluations"] < 0.8 * full.settings["scenario_evaluations"]
+
+
+def test_auto_grid_keeps_the_one_tmd_grid_work_for_any_tmd_count_and_size():
+    from tmd_design.design import budget
+
+    # the one-TMD grid of the seed study's size keeps its 21 points per variable
+    assert budget.grid_resolution("auto", 3, 3) == 21 and budget.grid_resolution(9, 3, 3) == 9
+    for n_dof in (3, 8, 12, 17, 33, 65):
+        for n_free in (1, 2, 3, 6, 9):
+            p = budget.grid_resolution("auto", n_dof, n_free)
+            assert 2 <= p <= 21
+            # at most the 21^3 designs at 8 DOFs (scaled by 1/n^3 beyond), unless at the floor
+            assert p**n_free <= 21**3 * min(1.0, (budget.FULL_DOF / n_dof) ** 3) * (1 + 1e-9) or p == 2
+    assert budget.grid_resolution("auto", 5, 6) == 4  # two TMDs: 4^6 = 4096 designs, not 21^6
+    assert budget.grid_resolution("auto", 11, 9) == 2  # three TMDs: the box corners
+
+
+def test_an_explicit_grid_too_large_for_its_variables_is_an_input_error():
+    two = [{"name": "a", "dof": "x"}, {"name": "b", "dof": "y"}]
+    with pytest.raises(ValueError, match=r"21 points per variable over 6 free design variables is 85,766,121 "
+                                         r"grid designs \(at most 1,000,000\); use auto or at most 10"):
+        DesignSpec(tmds=two, baselines={"grid_resolution": 21})
+    assert DesignSpec(tmds=two, baselines={"grid_resolution": 10}).baselines.grid_resolution == 10
+    assert DesignSpec(tmds=two, baselines={"grid_resolution": 21, "enabled": False})  # no grid: no limit
+
+
+def test_auto_differential_evolution_runs_on_small_hosts_and_says_why_it_did_not_on_a_large_one():
+    from test_receptance import chain_host
+
+    from tmd_design.design import budget
+    from tmd_design.design.solve import design_tmd
+    from tmd_design.progress import RunOptions
+
+    # the shipped 2-DOF problem (3 DOFs with the TMD, 3 variables, 105 scenarios) runs it
+    assert budget.de_enabled("auto", 3, 3, 105) and not budget.de_enabled(False, 3, 3, 105)
+    assert not budget.de_enabled("auto", 11, 9, 383) and budget.de_enabled(True, 11, 9, 383)  # 8 DOFs x 3 TMDs
+    host, f_hz, dof = chain_host(17)  # 18 DOFs with the TMD
+    spec = DesignSpec(reference_frequency_hz=f_hz, tmds=[{"name": "t1", "dof": f"q{dof + 1}"}],
+                      uncertain=[{"parameter": "stiffness_scale", "range": [0.9, 1.1], "samples": 21}])
+    r = design_tmd(host, spec, RunOptions(quiet=True))
+    names = [b.name for b in r.baselines]
+    assert "differential_evolution" not in names
+    assert f"grid_{budget.grid_resolution('auto', 18, 3)}" in names
+    assert any(n.startswith("differential_evolution not run: baselines.differential_evolution is auto") for n in r.notes)
+    assert r.verified and r.optimality is not None

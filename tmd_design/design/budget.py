@@ -27,6 +27,15 @@ DRIFT_CURVE_POINTS_FULL, ROOT_LOCUS_POINTS_FULL, CURVE_POINTS_FLOOR = 601, 301, 
 # one, five and eighteen times the design itself). At FULL_DOF the FE disc's thin stable band
 # (mass ratio 0.02-0.06 of 0.01-0.36) kept one or two rows of a 13 x 13 map: too coarse to read.
 MAP_POINTS_FULL, MAP_POINTS_FLOOR, MAP_FULL_DOF, MAP_REFERENCE_SAMPLES = 41, 9, 12, 21
+# The grid baseline (``baselines.grid_resolution: auto``): the one-TMD grid of 21 points per
+# variable at FULL_DOF is the work every grid is given, so a grid over more variables or a larger
+# host has fewer points per variable (at least 2, the box corners). Before, 21 per variable was
+# the default for any TMD count: 21^6 designs with two TMDs, 3.8 GiB for the grid alone.
+GRID_RESOLUTION_FULL, GRID_RESOLUTION_FLOOR = 21, 2
+# differential_evolution: auto runs it where its LAPACK work (free variables x scenarios x
+# size^3, with scipy's population and generations as set) is at most that of one TMD on a 16-DOF
+# host with 105 scenarios, where it took 24 s (benchmarks/RESULTS.md section 8; 82 s at 32 DOFs).
+DE_AUTO_MAX_WORK = 3 * 105 * 16**3
 
 
 def _scale(n_dof: int) -> float:
@@ -79,3 +88,26 @@ def map_points(n_dof: int, n_samples: int) -> int:
     work = (MAP_FULL_DOF / n_dof) ** 3 * MAP_REFERENCE_SAMPLES / max(1, n_samples)
     p = MAP_POINTS_FULL * math.sqrt(work)
     return int(min(MAP_POINTS_FULL, max(MAP_POINTS_FLOOR, _odd(p))))
+
+
+def grid_resolution(requested: int | str, n_dof: int, n_free: int) -> int:
+    """Points per free variable of the grid baseline: ``requested``, or for ``"auto"`` 21 for one
+    TMD up to ``FULL_DOF`` DOFs, fewer for more variables or a larger host, at least 2."""
+    if requested != "auto":
+        return int(requested)
+    designs = GRID_RESOLUTION_FULL**3 * _scale(n_dof)
+    p = int(designs ** (1.0 / max(1, n_free)) + 1e-9)
+    return max(GRID_RESOLUTION_FLOOR, min(GRID_RESOLUTION_FULL, p))
+
+
+def de_work(n_dof: int, n_free: int, n_scenarios: int) -> int:
+    """The LAPACK work of a differential-evolution run, up to its population and generations."""
+    return n_free * n_scenarios * n_dof**3
+
+
+def de_enabled(requested: bool | str, n_dof: int, n_free: int, n_scenarios: int) -> bool:
+    """Whether the differential-evolution baseline runs: ``requested``, or for ``"auto"`` where
+    its work is at most ``DE_AUTO_MAX_WORK``."""
+    if requested != "auto":
+        return bool(requested)
+    return de_work(n_dof, n_free, n_scenarios) <= DE_AUTO_MAX_WORK

@@ -18,6 +18,7 @@ from ..models import SymbolicModel
 from ..progress import RunOptions, status
 from ..spec.design import DesignSpec
 from . import baselines as bl
+from . import budget
 from .curves import design_curves
 from .formulation import NLPSolution
 from .optimise import FEASIBILITY_SLACK_PER_S, Clock, converged, optimise, solver_ok
@@ -193,16 +194,43 @@ def run_baselines(s: Setup, objective: str, optimum_mass_ratio: float, options: 
     out.append(shared("reference_tmd", lambda: bl.reference_tmd(s.host, s.space, s.axes, tol, s.counts)))
     out.append(bl.den_hartog(s.host, s.space, optimum_mass_ratio, s.axes, tol, s.counts))
     margin = baseline_margin(spec, objective)
-    status(f"  baseline: grid {spec.baselines.grid_resolution} per variable", options)
-    res = spec.baselines.grid_resolution
+    res = grid_points(s)
+    status(f"  baseline: grid {res} per variable", options)
     evaluated = shared(("grid", res), lambda: bl.timed(bl.grid_lower_bounds, s.ev, s.scenarios, res))
     out.append(bl.grid(s.ev, s.scenarios, s.axes, s.corners, s.counts, res, objective, margin, evaluated))
-    if spec.baselines.differential_evolution:
+    if runs_de(s):
         status("  baseline: differential_evolution", options)
         background = cache.get("differential_evolution")
         out.append(background.result_of(objective) if background is not None and objective in background.objectives
                    else de_baseline(s, objective))
     return tuple(out)
+
+
+def _size(s: Setup) -> tuple[int, int]:
+    """(DOFs of host and TMDs, free design variables)."""
+    return s.host.n_dof + s.space.n_tmd, int(s.space.free.sum())
+
+
+def grid_points(s: Setup) -> int:
+    """Points per free variable of the grid baseline (``auto`` resolved, :mod:`.budget`)."""
+    return budget.grid_resolution(s.spec.baselines.grid_resolution, *_size(s))
+
+
+def runs_de(s: Setup) -> bool:
+    """Whether the differential-evolution baseline runs (``auto`` resolved, :mod:`.budget`)."""
+    return budget.de_enabled(s.spec.baselines.differential_evolution, *_size(s), len(s.scenarios))
+
+
+def de_skipped_note(s: Setup) -> str | None:
+    """Why differential_evolution did not run, where ``auto`` left it out; None otherwise."""
+    b = s.spec.baselines
+    if not b.enabled or b.differential_evolution != "auto" or runs_de(s):
+        return None
+    n_dof, n_free = _size(s)
+    return (f"differential_evolution not run: baselines.differential_evolution is auto, and on {n_dof} DOFs "
+            f"with {n_free} free variables and {len(s.scenarios)} scenarios its LAPACK work would be "
+            f"{budget.de_work(n_dof, n_free, len(s.scenarios)) / budget.DE_AUTO_MAX_WORK:.1f} x that of one TMD on "
+            "16 DOFs (24 s there); set it to true to run it")
 
 
 def baseline_margin(spec: DesignSpec, objective: str) -> float:
@@ -251,7 +279,8 @@ def _against_baselines(s: Setup, r: DesignResult, baselines: tuple[BaselineResul
     screened = r.optimality.screened_best if r.optimality is not None else None
     screening = screen_box(s, s.spec.multistart, cache=cache) if s.space.free.any() else None
     opt = assess(s, r.objective, r.x, r.worst_case_growth_rate, screening, screened, baselines, r.multistart)
-    return replace(r, baselines=baselines, optimality=opt)
+    note = de_skipped_note(s)
+    return replace(r, baselines=baselines, optimality=opt, notes=r.notes + ((note,) if note else ()))
 
 
 class Designer:
@@ -315,7 +344,7 @@ def design_tmd_all(host: SymbolicModel, spec: DesignSpec, options: RunOptions = 
     cache: dict = {}  # this call only
     order = sorted(set(objectives), key=lambda o: o != "min_max_growth")  # min-max first: min_mass starts there
     b = spec.baselines
-    if with_baselines and b.enabled and b.differential_evolution:
+    if with_baselines and b.enabled and runs_de(s):
         cache["differential_evolution"] = BackgroundDE(s, tuple(order))
     try:
         for obj in order:

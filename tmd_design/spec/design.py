@@ -88,12 +88,29 @@ class VerificationSpec(Strict):
     knife_edge_threshold_per_s: Positive = 1.0
 
 
+MAX_GRID_DESIGNS = 1_000_000
+
+
 class BaselinesSpec(Strict):
-    """Reference designs verified the same way; ``grid_resolution`` points per free variable."""
+    """Reference designs verified the same way.
+
+    ``grid_resolution``: points per free variable, or ``auto``: 21 for one TMD up to 8 DOFs of host
+    and TMDs, fewer for more TMDs or a larger host (:func:`tmd_design.design.budget.grid_resolution`).
+    ``differential_evolution``: true, false or ``auto`` (run where its cost stays within that of
+    one TMD on a 16-DOF host; :func:`tmd_design.design.budget.de_enabled`; the report says when
+    it did not run).
+    """
 
     enabled: bool = True
-    grid_resolution: int = Field(21, ge=2, le=201)
-    differential_evolution: bool = True
+    grid_resolution: int | Literal["auto"] = "auto"
+    differential_evolution: bool | Literal["auto"] = "auto"
+
+    @field_validator("grid_resolution")
+    @classmethod
+    def _grid_points(cls, v: int | str) -> int | str:
+        if v != "auto" and not 2 <= v <= 201:
+            raise ValueError(f"expected 2 to 201 points per variable (or auto); found {v}")
+        return v
     de_random_seed: int = 0
     de_popsize: int = Field(15, ge=4)
     de_maxiter: int = Field(300, ge=1)
@@ -163,6 +180,18 @@ class DesignSpec(Strict):
         if len(set(names)) != len(names):
             raise ValueError(f"TMD names must be unique: {names}")
         return v
+
+    @model_validator(mode="after")
+    def _grid_size(self) -> "DesignSpec":
+        res = self.baselines.grid_resolution
+        n_free = sum(t.bounds(f)[0] < t.bounds(f)[1] for t in self.tmds
+                     for f in ("mass_ratio", "tuning_ratio", "damping_ratio"))
+        if self.baselines.enabled and res != "auto" and res**n_free > MAX_GRID_DESIGNS:
+            best = int(MAX_GRID_DESIGNS ** (1.0 / n_free) + 1e-9)
+            raise ValueError(f"baselines.grid_resolution: {res} points per variable over {n_free} free design "
+                             f"variables is {res**n_free:,} grid designs (at most {MAX_GRID_DESIGNS:,}); "
+                             f"use auto or at most {best}")
+        return self
 
     @field_validator("uncertain")
     @classmethod
