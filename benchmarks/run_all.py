@@ -43,6 +43,7 @@ BENCHES: dict[str, tuple[str, list[str], list[str], float]] = {
     "fuzz_inputs": ("fuzz_inputs.py", [], ["--per-problem", "20"], 900),
     "fe": ("bench_fe.py", ["--repeats", "2"], ["--repeats", "1"], 3600),
     "report_figures": ("bench_report_figures.py", [], ["--quick"], 3600),
+    "large_host": ("bench_large_host.py", [], ["--quick"], 3600),
 }
 
 
@@ -442,6 +443,24 @@ def sec_fe(d: dict) -> tuple[str, list[str]]:
             + table(["measure", *cols], rows), head)
 
 
+def sec_large_host(d: dict) -> tuple[str, list[str]]:
+    body, heads = [], []
+    for r in d["rows"]:
+        t = r.get("timings_s") or {}
+        body.append([r["size"], f"{r['wall_s']:.1f}", r["exit_code"], f(t.get("design"), ".1f"), f(t.get("time_domain"), ".1f"),
+                     f"{r['report_folder_mb']:.0f}", f"{r['peak_rss_mb']:.0f}", ", ".join(r["baselines"]) or "-",
+                     f(r.get("worst_case_growth_rate_per_s"), "+.4f")])
+        heads.append(f"default run on a {r['size']}-DOF matrix host: {r['wall_s']:.0f} s end to end, exit {r['exit_code']}, "
+                     f"report folder {r['report_folder_mb']:.0f} MB")
+    return ("`python -m tmd_design` on a problem file with only a `design` section (chain host of "
+            "`bench_scaling.py` from CSV files, one TMD, stiffness_scale drift [0.9, 1.1] x 21 samples; every other "
+            "setting default: tolerance corners, baselines, the automatic drift scenarios in the time domain, the "
+            "report with figures and data), one fresh process each. Exit 1: no design meets the margin (the 64-DOF "
+            "chain's best worst case is positive), reported as such." + probe_note(d) + "\n\n"
+            + table(["DOFs", "wall [s]", "exit", "design stage [s]", "time domain [s]", "report folder [MB]",
+                     "peak RSS [MB]", "baselines", "worst case [1/s]"], body)), heads
+
+
 def sec_report_figures(d: dict) -> tuple[str, list[str]]:
     body, heads = [], []
     for r in d["rows"]:
@@ -477,6 +496,7 @@ SECTIONS = {
     "fuzz_inputs": ("9. Malformed inputs", sec_fuzz_inputs),
     "fe": ("10. Finite-element model (CEA, design, full-model verification)", sec_fe),
     "report_figures": ("11. The design report's figures on large hosts", sec_report_figures),
+    "large_host": ("12. A whole default run on a large matrix host", sec_large_host),
 }
 
 

@@ -144,7 +144,7 @@ def test_result_objects_draw_on_a_given_axis(seed_run):
 
 
 
-def test_map_and_time_history_data_match_their_results(tmp_path):
+def test_map_and_time_history_data_match_their_results(tmp_path, monkeypatch):
     import csv
 
     problem = ROOT / "problems" / "seed_time_domain.yaml"
@@ -161,6 +161,14 @@ def test_map_and_time_history_data_match_their_results(tmp_path):
         if study.kind == "map":
             rows = list(csv.DictReader((folder / "data" / f"map_{study.name}.csv").open()))
             assert len(rows) == study.spectral_abscissa.size
+    # a history of more values than a CSV holds (a large host's every state) stays in data.npz
+    from tmd_design.report import write
+
+    values = run.trajectory.t_s.size * (1 + 2 * run.trajectory.q.shape[1])
+    monkeypatch.setattr(write, "MAX_CSV_VALUES", values - 1)
+    write.write_data(r, tmp_path / "capped")
+    assert not (tmp_path / "capped" / f"time_{run.scenario}_{run.design}.csv").exists()
+    assert any(k.endswith(".trajectory.q") for k in np.load(tmp_path / "capped" / "data.npz").files)
 
 
 

@@ -68,6 +68,9 @@ def write_report_data(result, out_root: Path) -> tuple[Path, dict]:
 
 # A CSV beyond this many rows is not something to open in a spreadsheet; result.pkl has the rest.
 MAX_CSV_ROWS = 200_000
+# ... nor is a time history of every state of a large host: 55,000 rows x 131 columns (64 DOFs)
+# made each CSV 150 MB, a 64-DOF run's folder 1.1 GB; data.npz and result.pkl hold every value.
+MAX_CSV_VALUES = 2_000_000
 
 
 def write_data(result, folder: Path) -> None:
@@ -84,7 +87,8 @@ def write_data(result, folder: Path) -> None:
     td = result.section("time_domain")
     for run in getattr(td, "runs", ()):
         tr = run.trajectory
-        if len(tr.t_s) <= MAX_CSV_ROWS:  # the same columns as run.rows(), written in one numpy call
+        if len(tr.t_s) <= MAX_CSV_ROWS and len(tr.t_s) * (1 + 2 * len(tr.dof_names)) <= MAX_CSV_VALUES:
+            # the same columns as run.rows(), written in one numpy call
             head = ["t_s", *(f"q_{d}_m" for d in tr.dof_names), *(f"v_{d}_m_per_s" for d in tr.dof_names)]
             folder.mkdir(parents=True, exist_ok=True)
             np.savetxt(folder / f"time_{run.scenario}_{run.design}.csv", np.column_stack([tr.t_s, tr.q, tr.v]),
