@@ -43,9 +43,9 @@ def problem_files(n: int, folder: pathlib.Path) -> pathlib.Path:
     dof = host.dof_names[int(np.argmax(np.abs(V[:n, i])))]
     path = folder / f"chain{n}.yaml"
     path.write_text(f"""name: chain{n}
-model: {{family: matrix, M: M.csv, D: D.csv, K_s: Ks.csv, K_f: Kf.csv, mu: {mu!r}}}
+model: {{family: matrix, M: M.csv, D: D.csv, K_s: Ks.csv, K_f: Kf.csv, mu: {float(mu)!r}}}
 design:
-  reference_frequency_hz: {abs(lam[i].imag) / (2 * np.pi)!r}
+  reference_frequency_hz: {float(abs(lam[i].imag) / (2 * np.pi))!r}
   tmds: [{{name: tmd1, dof: {dof}}}]
   uncertain: [{{parameter: stiffness_scale, range: [0.9, 1.1], samples: 21}}]
 """)
@@ -67,6 +67,7 @@ def one(n: int) -> dict[str, Any]:
         summary = json.loads((out / "summary.json").read_text()) if out and (out / "summary.json").exists() else {}
         design = summary.get("design") or {}
         return {"size": n, "wall_s": wall, "exit_code": p.returncode, "stdout": p.stdout.strip()[-400:],
+                "stderr": p.stderr.strip()[-400:],
                 "peak_rss_mb": max(rss, before) / 1024, "report_folder_mb": size / 2**20,
                 "report_folder": out.name if out else None, "timings_s": summary.get("timings_s"),
                 "baselines": sorted((design.get("baselines") or {}).keys()),

@@ -229,8 +229,8 @@ def de_skipped_note(s: Setup) -> str | None:
     n_dof, n_free = _size(s)
     return (f"differential_evolution not run: baselines.differential_evolution is auto, and on {n_dof} DOFs "
             f"with {n_free} free variables and {len(s.scenarios)} scenarios its LAPACK work would be "
-            f"{budget.de_work(n_dof, n_free, len(s.scenarios)) / budget.DE_AUTO_MAX_WORK:.1f} x that of one TMD on "
-            "16 DOFs (24 s there); set it to true to run it")
+            f"{budget.de_work(n_dof, n_free, len(s.scenarios)) / budget.DE_AUTO_MAX_WORK:.1f} x the most auto runs (one "
+            "TMD on 16 DOFs with 105 scenarios); set it to true to run it")
 
 
 def baseline_margin(spec: DesignSpec, objective: str) -> float:
