@@ -70,7 +70,7 @@ def test_auto_grid_keeps_the_one_tmd_grid_work_for_any_tmd_count_and_size():
 
 def test_an_explicit_grid_too_large_for_its_variables_is_an_input_error():
     two = [{"name": "a", "dof": "x"}, {"name": "b", "dof": "y"}]
-    with pytest.raises(ValueError, match=r"21 points per variable over 6 free design variables is 85,766,121 "
+    with pytest.raises(ValueError, match=r"grid_resolution 21 over 6 free design variables is 85,766,121 "
                                          r"grid designs \(at most 1,000,000\); use auto or at most 10"):
         DesignSpec(tmds=two, baselines={"grid_resolution": 21})
     assert DesignSpec(tmds=two, baselines={"grid_resolution": 10}).baselines.grid_resolution == 10

@@ -104,6 +104,12 @@ class BaselinesSpec(Strict):
     enabled: bool = True
     grid_resolution: int | Literal["auto"] = "auto"
     differential_evolution: bool | Literal["auto"] = "auto"
+    de_random_seed: int = 0
+    de_popsize: int = Field(15, ge=4)
+    de_maxiter: int = Field(300, ge=1)
+    de_tol: NonNegative = 1e-8
+    # the designer's own exchange tolerance: a tighter one doubles its generations for no better answer
+    de_atol_per_s: NonNegative = 1e-3
 
     @field_validator("grid_resolution")
     @classmethod
@@ -111,12 +117,6 @@ class BaselinesSpec(Strict):
         if v != "auto" and not 2 <= v <= 201:
             raise ValueError(f"expected 2 to 201 points per variable (or auto); found {v}")
         return v
-    de_random_seed: int = 0
-    de_popsize: int = Field(15, ge=4)
-    de_maxiter: int = Field(300, ge=1)
-    de_tol: NonNegative = 1e-8
-    # the designer's own exchange tolerance: a tighter one doubles its generations for no better answer
-    de_atol_per_s: NonNegative = 1e-3
 
 
 class SolverSpec(Strict):
@@ -181,17 +181,16 @@ class DesignSpec(Strict):
             raise ValueError(f"TMD names must be unique: {names}")
         return v
 
-    @model_validator(mode="after")
-    def _grid_size(self) -> "DesignSpec":
-        res = self.baselines.grid_resolution
-        n_free = sum(t.bounds(f)[0] < t.bounds(f)[1] for t in self.tmds
-                     for f in ("mass_ratio", "tuning_ratio", "damping_ratio"))
-        if self.baselines.enabled and res != "auto" and res**n_free > MAX_GRID_DESIGNS:
+    @field_validator("baselines")
+    @classmethod
+    def _grid_size(cls, v: BaselinesSpec, info) -> BaselinesSpec:
+        res, tmds = v.grid_resolution, info.data.get("tmds", ())
+        n_free = sum(t.bounds(f)[0] < t.bounds(f)[1] for t in tmds for f in ("mass_ratio", "tuning_ratio", "damping_ratio"))
+        if v.enabled and res != "auto" and n_free and res**n_free > MAX_GRID_DESIGNS:
             best = int(MAX_GRID_DESIGNS ** (1.0 / n_free) + 1e-9)
-            raise ValueError(f"baselines.grid_resolution: {res} points per variable over {n_free} free design "
-                             f"variables is {res**n_free:,} grid designs (at most {MAX_GRID_DESIGNS:,}); "
-                             f"use auto or at most {best}")
-        return self
+            raise ValueError(f"grid_resolution {res} over {n_free} free design variables is {res**n_free:,} grid "
+                             f"designs (at most {MAX_GRID_DESIGNS:,}); use auto or at most {best}")
+        return v
 
     @field_validator("uncertain")
     @classmethod
