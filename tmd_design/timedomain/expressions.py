@@ -10,6 +10,7 @@ from collections.abc import Callable, Mapping
 import casadi as ca
 import numpy as np
 
+from ..casadi_batch import dense_batch, densified
 from ..spec.expressions import ALLOWED_NAMES, ExpressionError, build
 
 __all__ = ["ALLOWED_NAMES", "ExpressionError", "expression_function", "parse_expression"]
@@ -55,10 +56,10 @@ def parse_expression(text: str, t: ca.SX, symbols: Mapping[str, ca.SX | float] |
 def expression_function(text: str) -> Callable[[np.ndarray], np.ndarray]:
     """Numeric vectorised evaluation of an expression of ``t`` (for plots and checks)."""
     t = ca.SX.sym("t")
-    f = ca.Function("expr", [t], [parse_expression(text, t)])
+    dense = densified(ca.Function("expr", [t], [parse_expression(text, t)]))
 
     def evaluate(times: np.ndarray) -> np.ndarray:
         times = np.atleast_1d(np.asarray(times, dtype=float))
-        return np.array(f.map(times.size)(times.reshape(1, -1))).ravel()
+        return dense_batch(dense, times)[0].ravel()
 
     return evaluate

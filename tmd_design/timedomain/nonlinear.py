@@ -31,6 +31,7 @@ from typing import Literal
 import casadi as ca
 import numpy as np
 
+from ..casadi_batch import dense_batch, densified
 from ..models import SymbolicModel, friction_oscillator, state_matrix
 from ..stability import spectral_abscissa
 from .integrate import (
@@ -110,7 +111,7 @@ class GeometricOscillator:
         b = ca.SX.sym("b")
         fK = ca.Function("K", [b], [self.stiffness(b, p)])
         beta_rad = np.atleast_1d(np.asarray(beta_rad, dtype=float))
-        K = np.array(fK.map(beta_rad.size)(beta_rad.reshape(1, -1))).reshape(2, beta_rad.size, 2).transpose(1, 0, 2)
+        K = dense_batch(densified(fK), beta_rad)[0]
         M = np.broadcast_to(p["m_kg"] * np.eye(2), K.shape)
         D = np.broadcast_to(np.diag([p["dx_N_s_per_m"], p["dy_N_s_per_m"]]), K.shape)
         return np.atleast_1d(spectral_abscissa(state_matrix(M, D, K)))
